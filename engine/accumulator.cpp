@@ -110,8 +110,8 @@ void Accumulator::merge_batch(const BatchSummary& summary) {
   if (exact_) {
     const std::size_t needed = lives_.size() + summary.lives.size();
     if (needed > settings_.exact_storage_cap) {
-      // Before inserting: the store never holds (nor grows for) more than the cap. Measured peak
-      // (tests/test_resource_bounds.cpp): ~130 MB for 2e7 samples at the default cap of 10^7.
+      // Before inserting: the store never holds (nor grows for) more than the cap (peak memory:
+      // README "Memory bound", tests/test_resource_bounds.cpp).
       drop_exact();
       return;
     }

@@ -9,9 +9,10 @@
 // the evaluator reports as censored (it must then report life >= H), is recorded as
 // censored at H. Moments are of min(life, H) (the restricted mean when anything is
 // censored). Failure lives (uncensored) are stored exactly, in index order, up to a cap
-// (default 2·10^6 = 16 MB + 2 MB of modes: the life fits and Kaplan–Meier of summary.json
-// take ~90 bytes a stored life, so the cap bounds a run's peak memory at ~250 MB); past it exact storage is dropped and quantiles
-// come from the sketch (bounded memory for any number of samples).
+// (default 2·10^6 = 16 MB + 2 MB of modes: with the sorted copy, the grouped lives and the
+// streamed Kaplan–Meier of the fits, a run peaks at ~37 bytes a stored life, 74 MiB at the
+// cap, tests/test_resource_bounds.cpp); past it exact storage is dropped and quantiles come from
+// the sketch (bounded memory for any number of samples).
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -54,9 +55,13 @@ struct Moments {
   bool operator==(const Moments&) const = default;
 };
 
+// Failure lives kept exactly by default (monte_carlo.exact_storage_cap): the one place of
+// the default, which the run settings and the config reader use.
+inline constexpr std::uint64_t kDefaultExactStorageCap = 2'000'000;
+
 struct AccumulatorSettings {
-  double horizon = std::numeric_limits<double>::infinity();  // flights; censor cap H
-  std::uint64_t exact_storage_cap = 2'000'000;              // failure lives kept exactly
+  double horizon = std::numeric_limits<double>::infinity();   // flights; censor cap H
+  std::uint64_t exact_storage_cap = kDefaultExactStorageCap;  // failure lives kept exactly
   SketchSettings sketch{};
   bool operator==(const AccumulatorSettings&) const = default;
 };

@@ -7,9 +7,11 @@
 
 #include "engine/cli.hpp"
 #include "engine/output.hpp"
+#include "engine/report_charts.hpp"
 #include "engine/report_html.hpp"
 #include "engine/report_inputs.hpp"
 #include "engine/report_markdown.hpp"
+#include "engine/report_studies.hpp"
 
 namespace servolife {
 
@@ -26,8 +28,10 @@ struct ReportOptions {
 void write_report(const std::string& dir, const std::optional<std::string>& date, bool quiet) {
   const ReportInputs in = load_report_inputs(dir, report_date(date));
   // Both documents are built before either is written: nothing half-done on an error.
-  const std::string html = report_html(in);
-  const std::string markdown = report_markdown(in);
+  const std::vector<ReportFigure> figures = report_figures(in);  // once for both documents
+  const std::vector<StudySection> studies = study_sections(in.studies);
+  const std::string html = report_html(in, figures, studies);
+  const std::string markdown = report_markdown(in, figures, studies);
   write_file_atomic(in.dir / "report.html", html);
   write_file_atomic(in.dir / "report.md", markdown);
   if (!quiet) std::cout << fmt::format("wrote {0}/report.html and {0}/report.md\n", dir);

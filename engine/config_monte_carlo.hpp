@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "distributions/parameter_distribution.hpp"
+#include "engine/accumulator.hpp"
 
 namespace servolife {
 
@@ -20,12 +21,12 @@ struct StoppingSettings {
 struct MonteCarloSettings {
   std::uint64_t samples = 10000;  // N (the fixed count, or the minimum with a target)
   std::uint64_t seed = 1;
-  std::string plan = "monte_carlo";              // "monte_carlo" | "lhs" | "sobol"
-  std::uint64_t batch_size = 1024;               // samples per pipeline token
-  std::uint32_t erosion_particles = 64;          // sampled erosion particle sizes per sample
-  std::uint32_t clamping_particles = 256;        // sampled clamping particle diameters per sample
-  double confidence = 0.90;                      // two-sided level of every reported interval [-]
-  std::uint64_t exact_storage_cap = 2'000'000;  // lives kept exactly; a sketch beyond
+  std::string plan = "monte_carlo";        // "monte_carlo" | "lhs" | "sobol"
+  std::uint64_t batch_size = 1024;         // samples per pipeline token
+  std::uint32_t erosion_particles = 64;    // sampled erosion particle sizes per sample
+  std::uint32_t clamping_particles = 256;  // sampled clamping particle diameters per sample
+  double confidence = 0.90;                // two-sided level of every reported interval [-]
+  std::uint64_t exact_storage_cap = kDefaultExactStorageCap;  // lives kept exactly; a sketch beyond
   StoppingSettings stopping;
 };
 

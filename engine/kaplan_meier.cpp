@@ -39,7 +39,10 @@ double RightCensoredLives::censored_count() const {
 
 std::vector<TimeCount> group_times(std::vector<double> times) {
   std::sort(times.begin(), times.end());
-  std::vector<TimeCount> out;
+  std::vector<TimeCount> out;  // reserved exactly: a run groups millions of lives
+  std::size_t distinct = times.empty() ? 0 : 1;
+  for (std::size_t i = 1; i < times.size(); ++i) distinct += times[i] != times[i - 1];
+  out.reserve(distinct);
   for (double t : times) {
     if (!(std::isfinite(t) && t >= 0.0)) {
       throw std::invalid_argument("life times must be finite and >= 0");
@@ -83,40 +86,35 @@ void set_band(KaplanMeierStep& s, double z) {
   }
 }
 
-KaplanMeier kaplan_meier(const RightCensoredLives& lives, double confidence, bool with_band) {
+namespace {
+
+// Index of the k-th of max_points steps thin_steps keeps out of last + 1 (integer arithmetic:
+// exact ends).
+std::size_t thinned_index(std::size_t k, std::size_t last, std::size_t max_points) {
+  return k * last / (max_points - 1);
+}
+
+}  // namespace
+
+KaplanMeier kaplan_meier(const RightCensoredLives& lives, double confidence,
+                         std::size_t max_points) {
   check_groups(lives.failures, "failures");
   check_groups(lives.censored, "censored");
   KaplanMeier km;
   km.confidence = confidence;
   const double z = normal_critical_value(confidence);
-  double at_risk = lives.total();
-  double R = 1.0;
-  double greenwood_sum = 0.0;
-  std::size_t c = 0;
-  km.steps.reserve(lives.failures.size());
-  for (const auto& f : lives.failures) {
-    // Censored strictly before this failure time leave the risk set first.
-    while (c < lives.censored.size() && lives.censored[c].time < f.time) {
-      at_risk -= lives.censored[c++].count;
+  const std::size_t m = lives.failures.size();
+  const bool thin = max_points >= 2 && m > max_points;
+  km.steps.reserve(thin ? max_points : m);
+  std::size_t i = 0, k = 0;
+  km.last_time = for_each_kaplan_meier_step(lives, [&](const KaplanMeierStep& step) {
+    if (!thin || i == thinned_index(k, m - 1, max_points)) {
+      km.steps.push_back(step);
+      set_band(km.steps.back(), z);
+      ++k;
     }
-    KaplanMeierStep s;
-    s.time = f.time;
-    s.at_risk = at_risk;
-    s.failures = f.count;
-    const bool all_failed = f.count >= at_risk;
-    R = all_failed ? 0.0 : R * (1.0 - f.count / at_risk);
-    if (!all_failed) greenwood_sum += f.count / (at_risk * (at_risk - f.count));
-    s.reliability = R;
-    s.greenwood_sum = greenwood_sum;
-    s.greenwood_se = all_failed ? 0.0 : R * std::sqrt(greenwood_sum);
-    s.lower = s.upper = R;
-    if (with_band) set_band(s, z);
-    km.steps.push_back(s);
-    at_risk -= f.count;
-  }
-  const double last_failure = lives.failures.empty() ? 0.0 : lives.failures.back().time;
-  const double last_censored = lives.censored.empty() ? 0.0 : lives.censored.back().time;
-  km.last_time = std::max(last_failure, last_censored);
+    ++i;
+  });
   return km;
 }
 
@@ -134,7 +132,7 @@ std::vector<KaplanMeierStep> thin_steps(const std::vector<KaplanMeierStep>& step
   const std::size_t last = steps.size() - 1;
   for (std::size_t k = 0; k < max_points; ++k) {
     // Integer arithmetic: rank k * last / (max_points - 1), exact ends.
-    out.push_back(steps[k * last / (max_points - 1)]);
+    out.push_back(steps[thinned_index(k, last, max_points)]);
   }
   return out;
 }

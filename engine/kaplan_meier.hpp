@@ -16,6 +16,9 @@
 // is the point itself. Without censoring R(t) is the empirical survival function.
 // The order-statistic B-lives and Clopper-Pearson R(N) of engine/run_statistics are the
 // distribution-free companions (Type I censoring only); this module adds general censoring.
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -63,13 +66,51 @@ struct KaplanMeier {
   double reliability(double t) const;
 };
 
-// with_band = false leaves lower = upper = R (the band costs four transcendental functions a
-// step: compute it with set_band on the steps that are reported).
-KaplanMeier kaplan_meier(const RightCensoredLives& lives, double confidence, bool with_band = true);
+// Calls visit(step) for every product-limit step in time order, without storing them (the
+// band is left at lower = upper = R); returns the largest observed time. `lives` as
+// make_lives gives them (ascending, distinct, checked).
+template <class Visit>
+double for_each_kaplan_meier_step(const RightCensoredLives& lives, Visit&& visit);
+
+// The steps, with their band. max_points > 0 keeps at most that many, the ones thin_steps
+// picks, and computes the band only for those (a run has up to millions of steps and reports
+// 500): the same steps as thin_steps(kaplan_meier(lives, confidence).steps, max_points).
+KaplanMeier kaplan_meier(const RightCensoredLives& lives, double confidence,
+                         std::size_t max_points = 0);
 
 // At most max_points steps, chosen deterministically: evenly spaced ranks, always the first
 // and the last step (all of them when there are fewer).
 std::vector<KaplanMeierStep> thin_steps(const std::vector<KaplanMeierStep>& steps,
                                         std::size_t max_points);
+
+template <class Visit>
+double for_each_kaplan_meier_step(const RightCensoredLives& lives, Visit&& visit) {
+  double at_risk = lives.total();
+  double R = 1.0;
+  double greenwood_sum = 0.0;
+  std::size_t c = 0;
+  for (const auto& f : lives.failures) {
+    // Censored strictly before this failure time leave the risk set first.
+    while (c < lives.censored.size() && lives.censored[c].time < f.time) {
+      at_risk -= lives.censored[c++].count;
+    }
+    KaplanMeierStep s;
+    s.time = f.time;
+    s.at_risk = at_risk;
+    s.failures = f.count;
+    const bool all_failed = f.count >= at_risk;
+    R = all_failed ? 0.0 : R * (1.0 - f.count / at_risk);
+    if (!all_failed) greenwood_sum += f.count / (at_risk * (at_risk - f.count));
+    s.reliability = R;
+    s.greenwood_sum = greenwood_sum;
+    s.greenwood_se = all_failed ? 0.0 : R * std::sqrt(greenwood_sum);
+    s.lower = s.upper = R;
+    visit(static_cast<const KaplanMeierStep&>(s));
+    at_risk -= f.count;
+  }
+  const double last_failure = lives.failures.empty() ? 0.0 : lives.failures.back().time;
+  const double last_censored = lives.censored.empty() ? 0.0 : lives.censored.back().time;
+  return std::max(last_failure, last_censored);
+}
 
 }  // namespace servolife

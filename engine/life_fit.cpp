@@ -457,18 +457,13 @@ BLifeEstimate fisher_b_life(LifeFamily f, const detail::FitCore& c, double cente
   return e;
 }
 
-int distinct_positive_failures(const RightCensoredLives& positive) {
-  return static_cast<int>(positive.failures.size());
-}
-
 }  // namespace
 
 DistributionFit fit_distribution(LifeFamily f, const RightCensoredLives& positive,
-                                 const ZeroLifeFraction& zero, const FitSettings& settings,
-                                 const KaplanMeier* positive_km) {
+                                 const ZeroLifeFraction& zero, const FitSettings& settings) {
   DistributionFit fit;
   fit.family = f;
-  const int distinct = distinct_positive_failures(positive);
+  const std::size_t distinct = positive.failures.size();
   if (distinct < 2) {
     fit.reason = distinct == 0 ? "no failure with a positive life (all censored or zero)"
                                : "only 1 distinct positive failure life";
@@ -496,30 +491,23 @@ DistributionFit fit_distribution(LifeFamily f, const RightCensoredLives& positiv
     const auto lik = detail::make_likelihood(f, d, core);
     detail::likelihood_ratio_bounds(*lik, d, core, zero, settings.confidence, fit);
   }
-  if (positive_km) {
-    detail::goodness_of_fit(*positive_km, d.n(), fit);
-  } else {
-    detail::goodness_of_fit(kaplan_meier(positive, settings.confidence, false), d.n(), fit);
-  }
+  detail::goodness_of_fit(positive, d.n(), fit);
   return fit;
 }
 
-LifeFitReport fit_lives(const RightCensoredLives& lives, const FitSettings& settings) {
+LifeFitReport fit_lives(RightCensoredLives lives, const FitSettings& settings) {
   LifeFitReport report;
-  RightCensoredLives positive;
-  positive.failures.reserve(lives.failures.size());
-  double zero = 0.0;
-  for (const auto& g : lives.failures) {
-    if (g.time > 0.0) {
-      positive.failures.push_back(g);
-    } else {
-      zero += g.count;
-    }
-  }
-  for (const auto& g : lives.censored) {
-    if (g.time > 0.0) positive.censored.push_back(g);
-  }
   const double n = lives.total();
+  // Times are ascending and distinct: a zero time can only be the first group. Removed in
+  // place, so `lives` becomes the positive lives without a copy (a run has millions).
+  const auto zero_group = [](std::vector<TimeCount>& v) {
+    const double count = !v.empty() && v.front().time == 0.0 ? v.front().count : 0.0;
+    if (count > 0.0) v.erase(v.begin());
+    return count;
+  };
+  const double zero = zero_group(lives.failures);
+  zero_group(lives.censored);
+  const RightCensoredLives& positive = lives;
   report.zero_life.count = static_cast<std::uint64_t>(std::llround(zero));
   report.zero_life.samples = static_cast<std::uint64_t>(std::llround(n));
   report.zero_life.interval =
@@ -530,10 +518,8 @@ LifeFitReport fit_lives(const RightCensoredLives& lives, const FitSettings& sett
       "{:.0f} failures with life > 0 and {:.0f} censored samples (G, maximum likelihood); {} "
       "zero-life failures as an at-installation fraction p0",
       positive.failure_count(), positive.censored_count(), report.zero_life.count);
-  const KaplanMeier km = kaplan_meier(positive, settings.confidence, /*with_band=*/false);
-  report.weibull = fit_distribution(LifeFamily::weibull, positive, report.zero_life, settings, &km);
-  report.lognormal =
-      fit_distribution(LifeFamily::lognormal, positive, report.zero_life, settings, &km);
+  report.weibull = fit_distribution(LifeFamily::weibull, positive, report.zero_life, settings);
+  report.lognormal = fit_distribution(LifeFamily::lognormal, positive, report.zero_life, settings);
   if (report.weibull.fitted && report.lognormal.fitted) {
     report.preferred =
         report.weibull.aic <= report.lognormal.aic ? LifeFamily::weibull : LifeFamily::lognormal;
@@ -545,7 +531,7 @@ LifeFitReport fit_lives(const RightCensoredLives& lives, const FitSettings& sett
   return report;
 }
 
-LifeHistogram life_histogram(const std::vector<TimeCount>& positive_failures, int max_bins) {
+LifeHistogram life_histogram(std::span<const TimeCount> positive_failures, int max_bins) {
   LifeHistogram h;
   if (positive_failures.empty()) return h;
   double n = 0.0;

@@ -56,6 +56,7 @@
 // decades that the series would lose precision: exact passes).
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -138,13 +139,12 @@ double log_likelihood(LifeFamily f, const RightCensoredLives& positive, double l
 
 // One family on the positive lives (every failure time > 0), with the zero-life fraction
 // for the mixture B-lives (zero.count = 0: no mixture).
-// positive_km: the Kaplan-Meier of `positive` (no band needed) if already computed.
 DistributionFit fit_distribution(LifeFamily f, const RightCensoredLives& positive,
-                                 const ZeroLifeFraction& zero, const FitSettings& settings,
-                                 const KaplanMeier* positive_km = nullptr);
+                                 const ZeroLifeFraction& zero, const FitSettings& settings);
 
-// Both families and the zero-life fraction: `lives` may contain failures at time 0.
-LifeFitReport fit_lives(const RightCensoredLives& lives, const FitSettings& settings);
+// Both families and the zero-life fraction: `lives` may contain failures at time 0 (taken by
+// value: the zero group is removed in place; std::move a run's lives in).
+LifeFitReport fit_lives(RightCensoredLives lives, const FitSettings& settings);
 
 // Histogram of the positive failure lives: equal-width bins from the smallest to the largest,
 // width by the Freedman-Diaconis rule 2 IQR n^(-1/3) (the square-root rule when IQR = 0),
@@ -153,6 +153,6 @@ struct LifeHistogram {
   std::vector<double> edges;
   std::vector<std::uint64_t> counts;
 };
-LifeHistogram life_histogram(const std::vector<TimeCount>& positive_failures, int max_bins = 60);
+LifeHistogram life_histogram(std::span<const TimeCount> positive_failures, int max_bins = 60);
 
 }  // namespace servolife

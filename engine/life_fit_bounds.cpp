@@ -264,25 +264,26 @@ double anderson_darling_segment(double c, const CdfPoint& a, const CdfPoint& b) 
 
 }  // namespace
 
-void goodness_of_fit(const KaplanMeier& km, double n, DistributionFit& fit) {
+void goodness_of_fit(const RightCensoredLives& positive, double n, DistributionFit& fit) {
   const double u = fit.location, b = fit.scale;
   double D = 0.0;
   double A2 = 0.0;
   double F_before = 0.0;  // F_n just before the current step
   CdfPoint prev{0.0, -std::numeric_limits<double>::infinity(), 0.0};
-  for (const auto& s : km.steps) {
+  // The Kaplan-Meier steps streamed, not stored (a run has up to millions).
+  const double last_time = for_each_kaplan_meier_step(positive, [&](const KaplanMeierStep& s) {
     const CdfPoint at = cdf_point(fit.family, u, b, s.time);
     A2 += anderson_darling_segment(F_before, prev, at);
     const double F_after = 1.0 - s.reliability;
     D = std::max({D, std::abs(F_after - at.z), std::abs(F_before - at.z)});
     F_before = F_after;
     prev = at;
-  }
+  });
   // The last segment, to the largest observed time tau (a censoring time), or to z = 1 when
   // every unit failed (F_n = 1 is then known beyond the last failure).
-  const bool complete = !km.steps.empty() && km.steps.back().reliability == 0.0;
+  const bool complete = !positive.failures.empty() && F_before == 1.0;
   const CdfPoint end = complete ? CdfPoint{1.0, 0.0, -std::numeric_limits<double>::infinity()}
-                                : cdf_point(fit.family, u, b, km.last_time);
+                                : cdf_point(fit.family, u, b, last_time);
   if (end.z > prev.z) A2 += anderson_darling_segment(F_before, prev, end);
   D = std::max(D, std::abs(F_before - end.z));
   fit.anderson_darling = std::max(0.0, n * A2);

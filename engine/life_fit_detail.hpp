@@ -58,9 +58,9 @@ void likelihood_ratio_bounds(const ConditionalLikelihood& lik, const LogLives& d
                              const FitCore& mle, const ZeroLifeFraction& zero, double confidence,
                              DistributionFit& fit);
 
-// Kolmogorov-Smirnov and Anderson-Darling of G against the positive lives.
-// km: the Kaplan-Meier of the positive lives (F_n = 1 - R).
-void goodness_of_fit(const KaplanMeier& km, double n, DistributionFit& fit);
+// Kolmogorov-Smirnov and Anderson-Darling of G against the positive lives' Kaplan-Meier
+// (F_n = 1 - R, its steps streamed).
+void goodness_of_fit(const RightCensoredLives& positive, double n, DistributionFit& fit);
 
 // A value that is finite: -inf and NaN become a very low log-likelihood.
 double floor_log_likelihood(double l);

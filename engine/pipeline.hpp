@@ -81,8 +81,8 @@ struct RunSettings {
   std::size_t batch_size = 1024;  // samples per batch (>= 1)
   int threads = 0;                // 0: oneTBB's default (all cores); else max parallelism
   StoppingRule stopping{};
-  double horizon = std::numeric_limits<double>::infinity();  // flights (censor cap)
-  std::uint64_t exact_storage_cap = 2'000'000;              // failure lives kept exactly
+  double horizon = std::numeric_limits<double>::infinity();   // flights (censor cap)
+  std::uint64_t exact_storage_cap = kDefaultExactStorageCap;  // failure lives kept exactly
   SketchSettings sketch{};
   std::optional<double> wall_time_limit_s;       // stop after this (result not reproducible)
   const std::atomic<bool>* stop_flag = nullptr;  // checked at batch boundaries (SIGINT)

@@ -144,10 +144,9 @@ std::string figure_html(const ReportFigure& f) {
 
 }  // namespace
 
-std::string report_html(const ReportInputs& in) {
+std::string report_html(const ReportInputs& in, const std::vector<ReportFigure>& figs,
+                        const std::vector<StudySection>& studies) {
   const nlohmann::json& s = in.summary;
-  const std::vector<ReportFigure> figs = report_figures(in);
-  const std::vector<StudySection> studies = study_sections(in.studies);
   const std::string config = json_text(s, "/config");
   std::string out = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   out += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";

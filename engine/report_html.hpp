@@ -2,11 +2,17 @@
 // The reliability report as one self-contained HTML file: inline CSS and SVG only, no
 // scripts, no external resources (opens offline).
 #include <string>
+#include <vector>
 
+#include "engine/report_charts.hpp"
 #include "engine/report_inputs.hpp"
+#include "engine/report_studies.hpp"
 
 namespace servolife {
 
-std::string report_html(const ReportInputs& in);
+// figures: report_figures(in); studies: study_sections(in.studies) (built once per report,
+// shared with report_markdown).
+std::string report_html(const ReportInputs& in, const std::vector<ReportFigure>& figures,
+                        const std::vector<StudySection>& studies);
 
 }  // namespace servolife

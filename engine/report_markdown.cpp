@@ -46,7 +46,8 @@ std::string table_markdown(const ReportTable& t, int level) {
 
 }  // namespace
 
-std::string report_markdown(const ReportInputs& in) {
+std::string report_markdown(const ReportInputs& in, const std::vector<ReportFigure>& figures,
+                            const std::vector<StudySection>& studies) {
   const nlohmann::json& s = in.summary;
   std::string out = fmt::format("# Reliability report: {}\n\n", json_text(s, "/config"));
   out += fmt::format(
@@ -59,11 +60,11 @@ std::string report_markdown(const ReportInputs& in) {
   const auto fits = fit_tables(s);
   for (std::size_t i = 0; i < fits.size(); ++i) out += table_markdown(fits[i], i == 0 ? 2 : 3);
   out += "## Figures (in report.html)\n\n";
-  for (const auto& f : report_figures(in)) {
+  for (const auto& f : figures) {
     out += fmt::format("- **{}**{}: {}\n", f.title, f.svg.empty() ? " (not drawn)" : "", f.caption);
   }
   out += '\n';
-  for (const auto& st : study_sections(in.studies)) {
+  for (const auto& st : studies) {
     for (const auto& t : st.tables) out += table_markdown(t, 2);
     for (const auto& f : st.figures) {
       out += fmt::format("- figure **{}**{}: {}\n", f.title, f.svg.empty() ? " (not drawn)" : "",

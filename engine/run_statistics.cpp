@@ -222,4 +222,11 @@ TracePoint trace_point(const Accumulator& acc, double confidence) {
   return t;
 }
 
+const LifeQuantile& b_life_at(const LifeStatistics& s, double p) {
+  for (const auto& q : s.b_lives) {
+    if (std::abs(q.p - p) < 1e-12) return q;
+  }
+  throw std::logic_error("b_life_at: level not computed");
+}
+
 }  // namespace servolife

@@ -91,6 +91,9 @@ struct LifeStatistics {
   std::array<ModeShare, 2> modes{};  // erosion, clamping
 };
 
+// The B-life of level p in s (p must be one of s's levels: std::logic_error otherwise).
+const LifeQuantile& b_life_at(const LifeStatistics& s, double p);
+
 // Full statistics (sorts a copy of the stored lives when exact).
 LifeStatistics compute_statistics(const Accumulator& acc, const StatisticsSettings& settings = {});
 

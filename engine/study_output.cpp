@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "engine/json_util.hpp"
 #include "engine/mpi_rank.hpp"
 #include "engine/output.hpp"
 
@@ -13,9 +14,11 @@ namespace servolife {
 void emit_study_result(const nlohmann::json& document, const StudyOutput& out,
                        const std::string& text) {
   const std::filesystem::path path = std::filesystem::path(out.dir) / out.file;
-  if (!out.dir.empty() && is_output_rank()) write_file_atomic(path, document.dump(2) + "\n");
+  // The output guard of every document (json_util): a NaN or Inf is an internal error.
+  const std::string text_json = checked_dump(document, out.file);
+  if (!out.dir.empty() && is_output_rank()) write_file_atomic(path, text_json + "\n");
   if (out.json) {
-    std::cout << document.dump(2) << '\n';
+    std::cout << text_json << '\n';
   } else {
     std::cout << text;
     if (!out.dir.empty()) std::cout << fmt::format("wrote {}\n", path.string());

@@ -27,18 +27,7 @@ std::string quantile_text(const LifeQuantile& q) {
                      q.upper ? fmt::format("{:.0f}", *q.upper) : "beyond horizon");
 }
 
-const LifeQuantile& b_life(const LifeStatistics& s, double p) {
-  for (const auto& q : s.b_lives) {
-    if (std::abs(q.p - p) < 1e-12) return q;
-  }
-  return s.b_lives.front();
-}
-
 constexpr std::size_t kKaplanMeierPoints = 500;
-
-nlohmann::json optional_bound(const std::optional<double>& v) {
-  return optional_number(v);
-}
 
 nlohmann::json b_lives_json(const DistributionFit& f) {
   nlohmann::json out = nlohmann::json::array();
@@ -47,8 +36,8 @@ nlohmann::json b_lives_json(const DistributionFit& f) {
                    {"value", e.value},
                    {"fisher_lower", e.fisher_lower},
                    {"fisher_upper", e.fisher_upper},
-                   {"lr_lower", optional_bound(e.lr_lower)},
-                   {"lr_upper", optional_bound(e.lr_upper)}});
+                   {"lr_lower", optional_number(e.lr_lower)},
+                   {"lr_upper", optional_number(e.lr_upper)}});
   }
   return out;
 }
@@ -57,8 +46,8 @@ void add_parameter(nlohmann::json& j, const std::string& name, const ParameterEs
   j[name] = e.value;
   j[name + "_lower"] = e.fisher_lower;
   j[name + "_upper"] = e.fisher_upper;
-  j[name + "_lr_lower"] = optional_bound(e.lr_lower);
-  j[name + "_lr_upper"] = optional_bound(e.lr_upper);
+  j[name + "_lr_lower"] = optional_number(e.lr_lower);
+  j[name + "_lr_upper"] = optional_number(e.lr_upper);
 }
 
 nlohmann::json fit_json(const DistributionFit& f) {
@@ -149,6 +138,32 @@ std::string life_fits_text(const LifeAnalysis& a) {
 
 }  // namespace
 
+nlohmann::json life_json(const LifeStatistics& s) {
+  return {{"mean", s.mean},
+          {"mean_lower", from_two_samples(s.samples, s.mean_lower)},
+          {"mean_upper", from_two_samples(s.samples, s.mean_upper)},
+          {"mean_restricted_to_horizon", s.mean_restricted},
+          {"sd", from_two_samples(s.samples, s.sd)},
+          {"se", from_two_samples(s.samples, s.se)},
+          {"b1", quantile_json(b_life_at(s, 0.01))},
+          {"b10", quantile_json(b_life_at(s, 0.10))},
+          {"b50", quantile_json(b_life_at(s, 0.50))},
+          {"exact_quantiles", s.exact_quantiles}};
+}
+
+nlohmann::json failure_modes_json(const LifeStatistics& s) {
+  const double n = static_cast<double>(std::max<std::uint64_t>(s.samples, 1));
+  nlohmann::json modes;
+  for (const auto& m : s.modes) {
+    modes[m.mode == FailureMode::erosion ? "erosion" : "clamping"] = {{"count", m.count},
+                                                                      {"share", m.share.estimate},
+                                                                      {"lower", m.share.lower},
+                                                                      {"upper", m.share.upper}};
+  }
+  modes["censored"] = {{"count", s.censored}, {"share", static_cast<double>(s.censored) / n}};
+  return modes;
+}
+
 nlohmann::json quantile_json(const LifeQuantile& q) {
   return {{"value", optional_number(q.value)},
           {"lower", optional_number(q.lower)},
@@ -196,19 +211,15 @@ LifeAnalysis analyze_lives(const RunResult& r, const LifeStatistics& s) {
   }
   std::vector<TimeCount> censored;
   if (acc.censored() > 0) censored.push_back({acc.horizon(), static_cast<double>(acc.censored())});
-  const RightCensoredLives lives = make_lives(
+  RightCensoredLives lives = make_lives(
       std::vector<double>(acc.failure_lives().begin(), acc.failure_lives().end()), censored);
-  a.fits = fit_lives(lives, settings);
+  // Memory: the grouped lives are the only per-life copy; the Kaplan-Meier keeps just the
+  // reported steps and the fits take the lives over (README "Memory bound").
+  a.kaplan_meier = kaplan_meier(lives, s.confidence, kKaplanMeierPoints);
+  const bool zero_first = !lives.failures.empty() && lives.failures.front().time == 0.0;
+  a.histogram = life_histogram(std::span(lives.failures).subspan(zero_first ? 1 : 0));
+  a.fits = fit_lives(std::move(lives), settings);
   a.zero_lives = a.fits.zero_life.count;
-  // The band only at the reported (thinned) steps.
-  a.kaplan_meier = kaplan_meier(lives, s.confidence, /*with_band=*/false);
-  a.kaplan_meier.steps = thin_steps(a.kaplan_meier.steps, kKaplanMeierPoints);
-  for (auto& step : a.kaplan_meier.steps) set_band(step, normal_critical_value(s.confidence));
-  std::vector<TimeCount> positive;
-  for (const auto& g : lives.failures) {
-    if (g.time > 0.0) positive.push_back(g);
-  }
-  a.histogram = life_histogram(positive);
   return a;
 }
 
@@ -234,16 +245,7 @@ nlohmann::json summary_json(const RunMetadata& meta, const std::vector<Uncertain
                            {"unit", std::string(in.definition->unit)},
                            {"distribution", describe(in.distribution)}});
   }
-  j["life"] = {{"mean", s.mean},
-               {"mean_lower", from_two_samples(s.samples, s.mean_lower)},
-               {"mean_upper", from_two_samples(s.samples, s.mean_upper)},
-               {"mean_restricted_to_horizon", s.mean_restricted},
-               {"sd", from_two_samples(s.samples, s.sd)},
-               {"se", from_two_samples(s.samples, s.se)},
-               {"b1", quantile_json(b_life(s, 0.01))},
-               {"b10", quantile_json(b_life(s, 0.10))},
-               {"b50", quantile_json(b_life(s, 0.50))},
-               {"exact_quantiles", s.exact_quantiles}};
+  j["life"] = life_json(s);
   nlohmann::json rel = {{"flights", nlohmann::json::array()},
                         {"R", nlohmann::json::array()},
                         {"lower", nlohmann::json::array()},
@@ -256,16 +258,8 @@ nlohmann::json summary_json(const RunMetadata& meta, const std::vector<Uncertain
     rel["upper"].push_back(p.reliability->upper);
   }
   j["reliability"] = rel;
+  j["failure_modes"] = failure_modes_json(s);
   const double n = static_cast<double>(std::max<std::uint64_t>(s.samples, 1));
-  nlohmann::json modes;
-  for (const auto& m : s.modes) {
-    modes[m.mode == FailureMode::erosion ? "erosion" : "clamping"] = {{"count", m.count},
-                                                                      {"share", m.share.estimate},
-                                                                      {"lower", m.share.lower},
-                                                                      {"upper", m.share.upper}};
-  }
-  modes["censored"] = {{"count", s.censored}, {"share", static_cast<double>(s.censored) / n}};
-  j["failure_modes"] = modes;
   j["censored_fraction"] = static_cast<double>(s.censored) / n;
   nlohmann::json by_class = nlohmann::json::object();
   for (const auto& [code, counts] : r.accumulator.class_counts()) {
@@ -308,9 +302,9 @@ std::string summary_text(const RunMetadata& meta, const std::vector<UncertainInp
   out += fmt::format("\nlife in flights ({} % intervals)\n", pct);
   out += fmt::format("  mean  {:.0f}  [{:.0f}, {:.0f}]{}  sd {:.0f}\n", s.mean, s.mean_lower,
                      s.mean_upper, s.mean_restricted ? " (restricted to the horizon)" : "", s.sd);
-  out += fmt::format("  B1    {}\n", quantile_text(b_life(s, 0.01)));
-  out += fmt::format("  B10   {}\n", quantile_text(b_life(s, 0.10)));
-  out += fmt::format("  B50   {}\n", quantile_text(b_life(s, 0.50)));
+  out += fmt::format("  B1    {}\n", quantile_text(b_life_at(s, 0.01)));
+  out += fmt::format("  B10   {}\n", quantile_text(b_life_at(s, 0.10)));
+  out += fmt::format("  B50   {}\n", quantile_text(b_life_at(s, 0.50)));
   const double n = static_cast<double>(std::max<std::uint64_t>(s.samples, 1));
   out += fmt::format("failure modes: erosion {:.1f} %, clamping {:.1f} %, censored {:.1f} %\n",
                      100.0 * s.modes[0].share.estimate, 100.0 * s.modes[1].share.estimate,

@@ -33,6 +33,10 @@ LifeStatistics run_statistics(const RunResult& r, double confidence);
 
 // A B-life as JSON: {value, lower, upper, censored}, null where absent (summary.json's form).
 nlohmann::json quantile_json(const LifeQuantile& q);
+// summary.json's "life" object (statistics that need two samples are null below that).
+nlohmann::json life_json(const LifeStatistics& s);
+// summary.json's "failure_modes" object.
+nlohmann::json failure_modes_json(const LifeStatistics& s);
 
 // Parametric fits, Kaplan-Meier and histogram of a run's lives (engine/life_fit.hpp,
 // engine/kaplan_meier.hpp). They need the exact lives: past the accumulator's exact-storage

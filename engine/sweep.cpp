@@ -1,6 +1,5 @@
 #include "engine/sweep.hpp"
 
-#include <chrono>
 #include <cmath>
 
 #include "engine/summary.hpp"
@@ -16,30 +15,11 @@ LifeRun run_life(const Config& c, const RunOverrides& o) {
   return r;
 }
 
-const LifeQuantile& b_life_at(const LifeStatistics& s, double p) {
-  for (const auto& q : s.b_lives) {
-    if (std::abs(q.p - p) < 1e-12) return q;
-  }
-  throw std::logic_error("b_life_at: level not computed");
-}
-
 nlohmann::json life_stats_json(const LifeStatistics& s) {
-  const double n = static_cast<double>(std::max<std::uint64_t>(s.samples, 1));
-  nlohmann::json modes;
-  for (const auto& m : s.modes) {
-    modes[m.mode == FailureMode::erosion ? "erosion" : "clamping"] = {
-        {"share", m.share.estimate}, {"lower", m.share.lower}, {"upper", m.share.upper}};
-  }
-  modes["censored"] = {{"share", static_cast<double>(s.censored) / n}};
-  return {{"samples", s.samples},
-          {"mean", s.mean},
-          {"mean_lower", s.mean_lower},
-          {"mean_upper", s.mean_upper},
-          {"mean_restricted_to_horizon", s.mean_restricted},
-          {"b1", quantile_json(b_life_at(s, 0.01))},
-          {"b10", quantile_json(b_life_at(s, 0.10))},
-          {"b50", quantile_json(b_life_at(s, 0.50))},
-          {"failure_modes", modes}};
+  nlohmann::json j = life_json(s);  // summary.json's "life" and "failure_modes" blocks
+  j["samples"] = s.samples;
+  j["failure_modes"] = failure_modes_json(s);
+  return j;
 }
 
 std::vector<SweepPoint> run_sweep(const Config& base, const std::string& path,
@@ -52,10 +32,7 @@ std::vector<SweepPoint> run_sweep(const Config& base, const std::string& path,
   }
   std::vector<SweepPoint> points;
   for (std::size_t k = 0; k < values.size(); ++k) {
-    const auto t0 = std::chrono::steady_clock::now();
-    LifeRun r = run_life(configs[k], o);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    points.push_back({values[k], std::move(r.stats), s});
+    points.push_back({values[k], run_life(configs[k], o).stats});
   }
   return points;
 }

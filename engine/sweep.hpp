@@ -25,18 +25,14 @@ struct LifeRun {
 // A full Monte-Carlo life run of `c` (through run_samples). Throws InputError.
 LifeRun run_life(const Config& c, const RunOverrides& o);
 
-// {samples, mean, mean_lower, mean_upper, mean_restricted_to_horizon, b1, b10, b50
-//  {value, lower, upper, censored}, failure_modes {erosion, clamping {share, lower, upper},
-//  censored {share}}}
+// summary.json's "life" object (mean with its interval, sd, se, b1/b10/b50 {value, lower,
+// upper, censored}, ...) with `samples` and `failure_modes` {erosion, clamping {count, share,
+// lower, upper}, censored {count, share}} added.
 nlohmann::json life_stats_json(const LifeStatistics& s);
-
-// The B-life of level p in s (p must be one of its levels).
-const LifeQuantile& b_life_at(const LifeStatistics& s, double p);
 
 struct SweepPoint {
   double value = 0.0;
   LifeStatistics stats;
-  double seconds = 0.0;
 };
 
 // The life statistics at each value of `path` (apply_overrides, then run_life).

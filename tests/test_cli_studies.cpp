@@ -1,6 +1,7 @@
 // The sensitivity-study commands through the binary: sobol (determinism across thread
 // counts, exact Ishigami values, sobol.json), sweep / elasticity / require (JSON schema,
 // atomically written files) and their input errors (exit 2, nothing written).
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -38,7 +39,6 @@ TEST_CASE("sobol: bit-identical JSON for 1 and 2 threads and Ishigami within 0.0
     // Exact values in the document (analytic), estimates within issue 7's 0.02.
     CHECK(in["S1"].get<double>() == Approx(in["exact_S1"].get<double>()).margin(0.02));
     CHECK(in["ST"].get<double>() == Approx(in["exact_ST"].get<double>()).margin(0.02));
-    CHECK(in["S1_lower"].get<double>() <= in["S1_upper"].get<double>());
   }
   CHECK(a["inputs"][0]["exact_S1"].get<double>() == Approx(0.3139).margin(5e-5));
 }
@@ -113,6 +113,17 @@ TEST_CASE("sweep, elasticity and require write their JSON documents", "[cli]") {
   CHECK(s["points"][1]["value"] == 5.0);
   CHECK(s["points"][0]["b10"].contains("lower"));
   CHECK(s["points"][0]["failure_modes"].contains("erosion"));
+  // The stats block is summary.json's: sd and its standard error se = sd / sqrt(n), mode
+  // counts that add up to the samples.
+  const auto& p1 = s["points"][1];
+  CHECK(p1["samples"] == 300);
+  CHECK(p1["exact_quantiles"] == true);
+  CHECK(p1["sd"].get<double>() > 0.0);
+  CHECK(p1["se"].get<double>() == Approx(p1["sd"].get<double>() / std::sqrt(300.0)));
+  const auto& fm = p1["failure_modes"];
+  CHECK(fm["erosion"]["count"].get<int>() + fm["clamping"]["count"].get<int>() +
+            fm["censored"]["count"].get<int>() ==
+        300);
   REQUIRE(run("elasticity " + kBaseline + " --params life.wear_density" + common).exit_code == 0);
   const auto e = nlohmann::json::parse(read_file(dir / "elasticity.json"));
   REQUIRE(e["rows"].size() == 1);

@@ -94,6 +94,28 @@ TEST_CASE("thinning keeps the first and last steps, deterministically", "[kaplan
   CHECK(thin_steps(km.steps, 5000).size() == 2000);
 }
 
+TEST_CASE("kaplan_meier with max_points keeps exactly the steps thin_steps picks",
+          "[kaplan_meier]") {
+  // The streaming selection (what a run's summary uses) against thinning the full curve: the
+  // same steps with the same band, bit for bit, with ties and censoring inside the range.
+  std::vector<double> failures;
+  for (int i = 1; i <= 3000; ++i) failures.push_back(std::floor(i / 2.0));  // ties, one zero
+  const RightCensoredLives lives = make_lives(failures, {{700.5, 40.0}, {1600.0, 300.0}});
+  const KaplanMeier full = kaplan_meier(lives, 0.90);
+  const KaplanMeier streamed = kaplan_meier(lives, 0.90, 500);
+  const auto thin = thin_steps(full.steps, 500);
+  REQUIRE(streamed.steps.size() == thin.size());
+  for (std::size_t i = 0; i < thin.size(); ++i) {
+    CHECK(streamed.steps[i].time == thin[i].time);
+    CHECK(streamed.steps[i].at_risk == thin[i].at_risk);
+    CHECK(streamed.steps[i].reliability == thin[i].reliability);
+    CHECK(streamed.steps[i].lower == thin[i].lower);
+    CHECK(streamed.steps[i].upper == thin[i].upper);
+  }
+  CHECK(streamed.last_time == full.last_time);
+  CHECK(kaplan_meier(lives, 0.90, 5000).steps.size() == full.steps.size());
+}
+
 namespace {
 
 // Every number in the document is finite (nlohmann writes NaN/Inf as null: none may be).

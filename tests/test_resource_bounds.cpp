@@ -1,8 +1,9 @@
 // Memory bound of a long run: 2e7 samples of a cheap config (the baseline's fixed inputs at
 // class 8, one erosion and one clamping particle per sample; ~94 % of the samples fail, so
 // the accumulator keeps failure lives exactly up to its cap of 2·10^6 and then switches to the
-// sketch) must peak below 300 MB resident. The child's peak RSS is read with wait4's rusage
-// (ru_maxrss, in KiB). Labelled "long" (tests/CMakeLists.txt): the sanitizer variants skip it.
+// sketch) must peak below 100 MB resident (the issue asks 300 MB). The child's peak RSS is read
+// with wait4's rusage (ru_maxrss, in KiB). Labelled "long" (tests/CMakeLists.txt): the sanitizer
+// variants skip it.
 #include <fcntl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -92,21 +93,23 @@ std::pair<nlohmann::json, long> measured_run(std::uint64_t samples) {
 
 }  // namespace
 
-TEST_CASE("2e7 samples of a cheap config stay below 300 MB peak RSS") {
+TEST_CASE("2e7 samples of a cheap config stay below 100 MB peak RSS") {
   // More than 2·10^6 of the 2e7 lives are failures (baseline life at class 8 against a 1e6-flight
   // horizon; one clamping particle makes ~6 % long enough to be censored), so the exact store
   // filled to its cap and was dropped for the sketch.
   const auto [summary, rss_kib] = measured_run(20'000'000);
   CHECK(summary["censored_fraction"].get<double>() < 0.5);
   CHECK(summary["life"]["exact_quantiles"].get<bool>() == false);
-  CHECK(rss_kib < 300 * 1024);
+  // Measured 40 MiB (README "Memory bound"); the issue's bound is 300 MB.
+  CHECK(rss_kib < 100 * 1024);
 }
 
-TEST_CASE("just under 2e6 failures, kept exactly, sorted and fitted, stay below 300 MB peak RSS") {
+TEST_CASE("just under 2e6 failures, kept exactly, sorted and fitted, stay below 150 MB peak RSS") {
   // The worst case of the exact store: ~1.97e6 failures (94 % of 2.1e6) are kept, sorted for
   // the exact quantiles (a second copy) and fitted (grouped lives, Kaplan-Meier steps).
   const auto [summary, rss_kib] = measured_run(2'100'000);
   CHECK(summary["censored_fraction"].get<double>() > 1.0 - 2e6 / 2.1e6);  // <= 2e6 failures
   CHECK(summary["life"]["exact_quantiles"].get<bool>() == true);
-  CHECK(rss_kib < 300 * 1024);
+  // Measured 74 MiB with the streamed Kaplan-Meier (180 MiB before it).
+  CHECK(rss_kib < 150 * 1024);
 }
