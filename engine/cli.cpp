@@ -6,6 +6,10 @@
 #include <fmt/format.h>
 
 #include "engine/input_error.hpp"
+#if SERVOLIFE_MPI
+#include "engine/mpi_rank.hpp"
+#include "engine/mpi_session.hpp"
+#endif
 #include "engine/signals.hpp"
 #include "engine/version.hpp"
 
@@ -43,6 +47,11 @@ int run_cli(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : kExitInputError;
   } catch (const InputError& e) {
+    // Under mpirun an input error found by one rank alone (e.g. rank 0's output checks) must
+    // end every rank, or the others wait for it in the distributed run: abort the job.
+#if SERVOLIFE_MPI
+    if (mpi_ranks() > 1) mpi_abort(fmt::format("error: {}", e.what()).c_str(), kExitInputError);
+#endif
     std::cerr << "servolife: error: " << e.what() << '\n';
     return kExitInputError;
   } catch (const CommandExit& e) {  // e.g. an interrupted run, its partial results written

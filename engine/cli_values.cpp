@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "engine/input_error.hpp"
 
@@ -36,6 +37,35 @@ std::uint64_t parse_whole_option(std::string_view option, const std::string& tex
   }
   if (value < lo || value > hi) return fail("is out of range");
   return value;
+}
+
+void add_samples_option(CLI::App* cmd, std::optional<std::uint64_t>& samples,
+                        const std::string& help) {
+  cmd->add_option_function<std::string>(
+      "--samples",
+      [&samples](const std::string& v) {
+        samples = parse_whole_option("--samples", v, 1, kMaxSamplesOption, "1 to 1e12");
+      },
+      help);
+}
+
+void add_seed_option(CLI::App* cmd, std::optional<std::uint64_t>& seed, const std::string& help) {
+  cmd->add_option_function<std::string>(
+      "--seed",
+      [&seed](const std::string& v) {
+        seed = parse_whole_option("--seed", v, 0, UINT64_MAX, "0 to 18446744073709551615");
+      },
+      help);
+}
+
+void add_threads_option(CLI::App* cmd, std::optional<int>& threads) {
+  cmd->add_option_function<std::string>(
+      "--threads",
+      [&threads](const std::string& v) {
+        threads = static_cast<int>(
+            parse_whole_option("--threads", v, 0, kMaxThreadsOption, "0 (all cores) to 1024"));
+      },
+      "Worker threads (default: all cores)");
 }
 
 }  // namespace servolife

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "engine/cli.hpp"
+#include "engine/cli_values.hpp"
 #include "engine/config_override.hpp"
 #include "engine/elasticity.hpp"
 #include "engine/input_error.hpp"
@@ -85,9 +86,9 @@ void register_elasticity_command(CLI::App& app) {
   cmd->add_flag("--no-inputs", o->no_inputs, "Only the --params paths, not the uncertain inputs");
   cmd->add_option("--step", o->step, "Relative step h of x (1 ± h) (default 0.05)");
   cmd->add_option("--quantiles", o->quantiles, "Tornado quantiles low,high (default 0.1,0.9)");
-  cmd->add_option("--samples", o->samples, "Samples per run (overrides monte_carlo.samples)");
-  cmd->add_option("--seed", o->seed, "Seed (overrides monte_carlo.seed)");
-  cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)");
+  add_samples_option(cmd, o->samples, "Samples per run (overrides monte_carlo.samples)");
+  add_seed_option(cmd, o->seed, "Seed (overrides monte_carlo.seed)");
+  add_threads_option(cmd, o->threads);
   cmd->add_option("--plan", o->plan, "Sampling plan: mc, lhs or sobol");
   cmd->add_flag("--json", o->json, "Print elasticity.json on stdout");
   cmd->add_option("--out", o->out, "Directory for elasticity.json");

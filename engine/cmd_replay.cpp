@@ -94,18 +94,8 @@ void register_replay_command(CLI::App& app) {
          },
          "Sample index")
       ->required();
-  cmd->add_option_function<std::string>(
-      "--seed",
-      [o](const std::string& v) {
-        o->seed = parse_whole_option("--seed", v, 0, UINT64_MAX, "0 to 18446744073709551615");
-      },
-      "Seed (default: monte_carlo.seed)");
-  cmd->add_option_function<std::string>(
-      "--samples",
-      [o](const std::string& v) {
-        o->samples = parse_whole_option("--samples", v, 1, kMaxSamplesOption, "1 to 1e12");
-      },
-      "The run's N (needed for an LHS plan: points depend on N)");
+  add_seed_option(cmd, o->seed, "Seed (default: monte_carlo.seed)");
+  add_samples_option(cmd, o->samples, "The run's N (needed for an LHS plan: points depend on N)");
   cmd->add_option("--plan", o->plan, "The run's plan: mc, lhs or sobol");
   cmd->add_flag("--json", o->json, "Print one JSON document");
   cmd->callback([o] { run_replay(*o); });

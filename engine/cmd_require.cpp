@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "engine/cli.hpp"
+#include "engine/cli_values.hpp"
 #include "engine/input_error.hpp"
 #include "engine/requirement.hpp"
 #include "engine/study_output.hpp"
@@ -104,9 +105,9 @@ void register_require_command(CLI::App& app) {
                   "auto (integer when the config's value is a TOML integer), integer, continuous");
   cmd->add_option("--tolerance", o->tolerance,
                   "Continuous: bracket width in the key's unit (default (hi - lo) / 1000)");
-  cmd->add_option("--samples", o->samples, "Samples per run (overrides monte_carlo.samples)");
-  cmd->add_option("--seed", o->seed, "Seed (overrides monte_carlo.seed)");
-  cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)");
+  add_samples_option(cmd, o->samples, "Samples per run (overrides monte_carlo.samples)");
+  add_seed_option(cmd, o->seed, "Seed (overrides monte_carlo.seed)");
+  add_threads_option(cmd, o->threads);
   cmd->add_option("--plan", o->plan, "Sampling plan: mc, lhs or sobol");
   cmd->add_flag("--json", o->json, "Print require.json on stdout");
   cmd->add_option("--out", o->out, "Directory for require.json");

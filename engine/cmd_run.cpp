@@ -89,6 +89,7 @@ void run_monte_carlo(RunOptions o) {
   if (o.checkpoint_every > 0 && o.out.empty()) throw InputError("--checkpoint-every needs --out");
   const Config c = load_config(o.config);
   if (o.report && o.out.empty()) throw InputError("--report needs --out DIR");
+  if (o.samples_csv && o.out.empty()) throw InputError("--samples-csv needs --out DIR");
   PreparedRun run = prepare_run(c, {o.samples, o.seed, o.threads, o.plan});
   const RunIdentity identity =
       run_identity(c.sha256, run.meta.plan, run.meta.requested_samples, run.settings);
@@ -100,7 +101,6 @@ void run_monte_carlo(RunOptions o) {
   const bool root = is_output_rank();
   std::unique_ptr<SamplesCsv> csv;
   if (o.samples_csv && root) {
-    if (o.out.empty()) throw InputError("--samples-csv needs --out DIR");
     fs::create_directories(o.out);
     const fs::path path = fs::path(o.out) / "samples.csv";
     csv = ck ? std::make_unique<SamplesCsv>(path, run, ck->header.samples_csv_bytes)
@@ -156,34 +156,22 @@ void register_run_command(CLI::App& app) {
       "Monte-Carlo life distribution: sampled particles and uncertain inputs through the "
       "oneTBB pipeline (and over MPI ranks under mpirun, when built with SERVOLIFE_MPI)");
   cmd->add_option("config", o->config, "TOML config file (with --resume: default DIR/config.toml)");
-  cmd->add_option_function<std::string>(
-      "--samples",
-      [o](const std::string& v) {
-        o->samples = parse_whole_option("--samples", v, 1, kMaxSamplesOption, "1 to 1e12");
-      },
-      "Number of samples N (overrides monte_carlo.samples)");
-  cmd->add_option_function<std::string>(
-      "--seed",
-      [o](const std::string& v) {
-        o->seed = parse_whole_option("--seed", v, 0, UINT64_MAX, "0 to 18446744073709551615");
-      },
-      "Seed (overrides monte_carlo.seed)");
-  cmd->add_option_function<std::string>(
-      "--threads",
-      [o](const std::string& v) {
-        o->threads = static_cast<int>(
-            parse_whole_option("--threads", v, 0, kMaxThreadsOption, "0 (all cores) to 1024"));
-      },
-      "Worker threads (default: all cores)");
+  add_samples_option(cmd, o->samples, "Number of samples N (overrides monte_carlo.samples)");
+  add_seed_option(cmd, o->seed, "Seed (overrides monte_carlo.seed)");
+  add_threads_option(cmd, o->threads);
   cmd->add_option("--plan", o->plan,
                   "Sampling plan: mc, lhs or sobol (overrides monte_carlo.plan)");
   cmd->add_option("--out", o->out, "Directory for summary.json (and samples.csv)");
   cmd->add_flag("--samples-csv", o->samples_csv, "Also write DIR/samples.csv (one row a sample)");
   cmd->add_flag("--report", o->report, "Also write DIR/report.html and DIR/report.md");
-  cmd->add_option("--checkpoint-every", o->checkpoint_every,
-                  "Write DIR/checkpoint.bin every K samples (rounded up to a batch boundary; "
-                  "an interrupted run with --out always writes one)")
-      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1'000'000'000'000ULL}));
+  cmd->add_option_function<std::string>(
+      "--checkpoint-every",
+      [o](const std::string& v) {
+        o->checkpoint_every =
+            parse_whole_option("--checkpoint-every", v, 1, kMaxSamplesOption, "1 to 1e12");
+      },
+      "Write DIR/checkpoint.bin every K samples (rounded up to a batch boundary; an "
+      "interrupted run with --out always writes one)");
   cmd->add_option("--resume", o->resume,
                   "Continue the run saved in DIR (DIR/checkpoint.bin, DIR/config.toml); the "
                   "result equals the uninterrupted run's");

@@ -8,6 +8,7 @@
 
 #include "engine/analytic_models.hpp"
 #include "engine/cli.hpp"
+#include "engine/cli_values.hpp"
 #include "engine/input_error.hpp"
 #include "engine/json_util.hpp"
 #include "engine/output.hpp"
@@ -103,9 +104,6 @@ SobolSettings settings_of(const SobolOptions& o) {
   if (o.bootstrap > 100000) {
     throw InputError(
         fmt::format("--bootstrap {} is out of range; allowed: 0 to 100000", o.bootstrap));
-  }
-  if (o.threads && (*o.threads < 0 || *o.threads > 1024)) {
-    throw InputError(fmt::format("--threads {} is out of range; allowed: 0 to 1024", *o.threads));
   }
   const auto output = sobol_output_from(o.output);
   if (!output) {
@@ -242,8 +240,8 @@ void register_sobol_command(CLI::App& app) {
   cmd->add_option("--bootstrap", o->bootstrap, "Bootstrap replicates (default 500; 0: none)");
   cmd->add_option("--output", o->output, "life | log_life | b10_indicator (default life)");
   cmd->add_option("--plan", o->plan, "Plan of the A|B matrix: sobol (default) or mc");
-  cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)");
-  cmd->add_option("--seed", o->seed, "Seed (overrides monte_carlo.seed)");
+  add_threads_option(cmd, o->threads);
+  add_seed_option(cmd, o->seed, "Seed (overrides monte_carlo.seed)");
   cmd->add_flag("--json", o->json, "Print sobol.json on stdout");
   cmd->add_option("--out", o->out, "Directory for sobol.json");
   cmd->callback([o] { run_sobol(*o); });

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "engine/cli.hpp"
+#include "engine/cli_values.hpp"
 #include "engine/input_error.hpp"
 #include "engine/study_output.hpp"
 #include "engine/sweep.hpp"
@@ -92,9 +93,9 @@ void register_sweep_command(CLI::App& app) {
                   "fixed at each value)")
       ->required();
   cmd->add_option("--values", o->values, "Comma-separated values in the key's unit")->required();
-  cmd->add_option("--samples", o->samples, "Samples per point (overrides monte_carlo.samples)");
-  cmd->add_option("--seed", o->seed, "Seed (overrides monte_carlo.seed)");
-  cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)");
+  add_samples_option(cmd, o->samples, "Samples per point (overrides monte_carlo.samples)");
+  add_seed_option(cmd, o->seed, "Seed (overrides monte_carlo.seed)");
+  add_threads_option(cmd, o->threads);
   cmd->add_option("--plan", o->plan, "Sampling plan: mc, lhs or sobol");
   cmd->add_flag("--json", o->json, "Print sweep.json on stdout");
   cmd->add_option("--out", o->out, "Directory for sweep.json");

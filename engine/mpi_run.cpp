@@ -260,7 +260,6 @@ class Coordinator {
         windows_(windows),
         next_(sink_.batches()),
         total_(batch_count(s)),
-        in_flight_(windows.size(), 0),
         ended_(windows.size(), false),
         done_(windows.size(), false) {
     ended_[0] = done_[0] = true;  // rank 0 itself: the local pipeline
@@ -341,7 +340,6 @@ class Coordinator {
       ByteWriter m;
       m.put(*index);
       send_bytes(m.bytes(), w, kTagWork);
-      ++in_flight_[w];
       return;
     }
     ByteWriter m;
@@ -368,7 +366,6 @@ class Coordinator {
         done_[w] = true;
         continue;
       }
-      --in_flight_[w];
       if (halted_.load()) {
         ++remote_discarded_;
       } else {
@@ -430,7 +427,6 @@ class Coordinator {
   const std::uint64_t total_;
   std::map<std::uint64_t, PendingBatch> ready_;
   std::atomic<bool> halted_{false};
-  std::vector<int> in_flight_;
   std::vector<bool> ended_, done_;
   std::atomic<std::uint64_t> local_discarded_{0};
   std::uint64_t remote_discarded_ = 0;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -151,14 +150,6 @@ std::string drop_indices(const std::string& path) {
 }
 
 }  // namespace
-
-std::shared_ptr<TomlDocument> parse_toml_file(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open config file", file));
-  std::ostringstream text;
-  text << in.rdbuf();
-  return make_document(text.str(), file);
-}
 
 std::shared_ptr<TomlDocument> parse_toml_string(std::string_view text, const std::string& name) {
   return make_document(text, name);

@@ -68,7 +68,6 @@ struct TomlDocument {
   int record_depth = 0;             // > 0 while a TableReader call is running
 };
 
-std::shared_ptr<TomlDocument> parse_toml_file(const std::string& file);
 std::shared_ptr<TomlDocument> parse_toml_string(std::string_view text, const std::string& name);
 
 class TableReader {

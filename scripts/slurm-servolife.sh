@@ -22,7 +22,7 @@ checkpoint_every=${CHECKPOINT_EVERY:-1000000}
 if [ "${1:-}" = "--resume" ]; then
   dir=${2:?usage: slurm-servolife.sh --resume DIR [run options]}
   shift 2
-  args=(run --resume "$dir" "$@")
+  args=(run --resume "$dir" --checkpoint-every "$checkpoint_every" "$@")  # keep checkpointing
 else
   config=${1:?usage: slurm-servolife.sh CONFIG DIR [run options]}
   dir=${2:?usage: slurm-servolife.sh CONFIG DIR [run options]}

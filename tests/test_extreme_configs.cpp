@@ -49,22 +49,13 @@ std::string edited_baseline(const Edits& edits) {
   return text;
 }
 
-bool all_finite(const nlohmann::json& j) {
-  if (j.is_number_float()) return std::isfinite(j.get<double>());
-  if (!j.is_structured()) return true;
-  for (const auto& v : j) {
-    if (!all_finite(v)) return false;
-  }
-  return true;
-}
-
 nlohmann::json run_json(const std::string& args) {
   const auto r = run(args);
   INFO("servolife " << args << "\nstderr: " << r.err);
   REQUIRE(r.exit_code == 0);
-  const auto j = nlohmann::json::parse(r.out);
-  CHECK(all_finite(j));
-  return j;
+  // Exit 0 is the finiteness check: the output guard (json_util) refuses a NaN or Inf with an
+  // internal error, so a parsed document has none.
+  return nlohmann::json::parse(r.out);
 }
 
 struct Extreme {

@@ -117,6 +117,9 @@ TEST_CASE("Table 3 curve: through the points, monotone, inverse gives the length
   const double slope = (4.45e10 - 4.71e10) / (0.0109 * kMm);
   CHECK(pilot_gain(m, 0.07 * kMm) == Approx(4.45e10 + slope * 0.0076 * kMm).epsilon(1e-12));
   CHECK(critical_erosion_length(m, 4.0e10) == Approx(0.0624 * kMm + (4.0e10 - 4.45e10) / slope));
+  // A critical gain <= 0 (a demand so small that no wear fails it): never reached.
+  CHECK(std::isinf(critical_erosion_length(m, 0.0)));
+  CHECK(std::isinf(critical_erosion_length(m, -1.0)));
   // Round trip inside.
   for (const double kp : {5.9e10, 5.5e10, 5.0e10, 4.6e10}) {
     CHECK(pilot_gain(m, critical_erosion_length(m, kp)) == Approx(kp).epsilon(1e-10));

@@ -235,7 +235,8 @@ TEST_CASE("Analytic config errors", "[sobol]") {
     return "";
   };
   CHECK_THAT(error_of("[analytic]\nmodel = \"sphere\"\n"), Catch::Contains("model"));
-  CHECK_THAT(error_of("[analytic]\nmodel = \"ishigami\"\nc = 1.0\n"), Catch::Contains("c"));
+  CHECK_THAT(error_of("[analytic]\nmodel = \"ishigami\"\nc = 1.0\n"),
+             Catch::Contains("unknown key 'analytic.c'"));
   CHECK_THAT(error_of("[analytic]\nmodel = \"linear\"\n"), Catch::Contains("input"));
   CHECK_THAT(error_of("[analytic]\nmodel = \"linear\"\n[[analytic.input]]\nname = \"x\"\n"
                       "coefficient = 1.0\ndist = \"uniform\"\nlower = 2.0\nupper = 1.0\n"),
