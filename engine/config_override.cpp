@@ -135,7 +135,16 @@ Config apply_overrides(const Config& base, std::span<const ConfigOverride> overr
   }
   try {
     for (const ConfigOverride& o : overrides) {
-      if (find_uncertain(base, o.path) == nullptr) write_value(doc->root, o.path, o.value);
+      if (find_uncertain(base, o.path) == nullptr) {
+        write_value(doc->root, o.path, o.value);
+      } else if (const toml::node* n = find_node(doc->root, o.path);
+                 n != nullptr && n->is_integer() && o.value != std::round(o.value)) {
+        // A sampled integer key (a class) is rounded when sampled; a fixed value must be whole.
+        throw InputError(
+            fmt::format("key '{}': expected an integer, got {} (the key holds a "
+                        "whole number; only its sampled values are rounded)",
+                        o.path, o.value));
+      }
     }
     Config c = read_config_document(doc);
     for (const ConfigOverride& o : overrides) {
@@ -143,7 +152,8 @@ Config apply_overrides(const Config& base, std::span<const ConfigOverride> overr
         if (p.path == o.path) p.distribution = ParameterDistribution::fixed(o.value);
       }
     }
-    resolve_uncertain_inputs(c.uncertainty);  // the fixed value against the key's range
+    // The fixed value against the key's range and the cross-field rules, as in load_config.
+    validate_sampled_inputs(c, resolve_uncertain_inputs(c.uncertainty));
     c.source = base.source;
     c.source_text = base.source_text;
     c.sha256 = base.sha256;

@@ -1,5 +1,6 @@
 #include "engine/elasticity.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -28,15 +29,22 @@ void check(const ElasticitySettings& s) {
   }
 }
 
-ElasticityRow row_for(const Config& c, const std::string& path, const ElasticitySettings& s,
-                      const RunOverrides& o) {
-  ElasticityRow row;
-  row.path = path;
-  row.unit = unit_of(path);
+// The values one row runs at, chosen and validated before any run.
+struct RowPlan {
+  std::string path;
+  bool uncertain = false;
+  double nominal = 0.0;
+  double x_minus = 0.0, x_plus = 0.0;
+  std::optional<double> tornado_low, tornado_high;  // uncertain inputs only
+};
+
+RowPlan plan_row(const Config& c, const std::string& path, const ElasticitySettings& s) {
+  RowPlan r;
+  r.path = path;
   const UncertainParameter* u = find_uncertain(c, path);
-  row.uncertain = u != nullptr;
+  r.uncertain = u != nullptr;
   if (u != nullptr) {
-    row.nominal = quantile(u->distribution, 0.5);
+    r.nominal = quantile(u->distribution, 0.5);
   } else {
     const auto v = config_number(c, path);
     if (!v) {
@@ -45,17 +53,49 @@ ElasticityRow row_for(const Config& c, const std::string& path, const Elasticity
                       "nominal value: write it in the config)",
                       path, c.source));
     }
-    row.nominal = *v;
+    r.nominal = *v;
   }
-  row.minus = run_fixed(c, path, row.nominal * (1.0 - s.step), o);
-  row.plus = run_fixed(c, path, row.nominal * (1.0 + s.step), o);
+  r.x_minus = r.nominal * (1.0 - s.step);
+  r.x_plus = r.nominal * (1.0 + s.step);
+  if (u != nullptr) {
+    r.tornado_low = quantile(u->distribution, s.q_low);
+    r.tornado_high = quantile(u->distribution, s.q_high);
+  }
+  if (config_value_is_integer(c, path)) {
+    // A whole-number key (a class, M): the nearest distinct whole values, at least one step
+    // from the nominal, so the difference is never taken inside one rounding cell.
+    r.nominal = std::round(r.nominal);
+    r.x_minus = std::min(std::round(r.x_minus), r.nominal - 1.0);
+    r.x_plus = std::max(std::round(r.x_plus), r.nominal + 1.0);
+    if (r.tornado_low) r.tornado_low = std::round(*r.tornado_low);
+    if (r.tornado_high) r.tornado_high = std::round(*r.tornado_high);
+  }
+  // Every point through the override's validation now: fails before the long runs.
+  for (const std::optional<double> x :
+       {std::optional<double>(r.x_minus), std::optional<double>(r.x_plus), r.tornado_low,
+        r.tornado_high}) {
+    if (!x) continue;
+    const ConfigOverride ov{path, *x};
+    apply_overrides(c, {&ov, 1});
+  }
+  return r;
+}
+
+ElasticityRow run_row(const Config& c, const RowPlan& p, const RunOverrides& o) {
+  ElasticityRow row;
+  row.path = p.path;
+  row.unit = unit_of(p.path);
+  row.uncertain = p.uncertain;
+  row.nominal = p.nominal;
+  row.minus = run_fixed(c, p.path, p.x_minus, o);
+  row.plus = run_fixed(c, p.path, p.x_plus, o);
   row.mean_elasticity =
       log_slope(row.minus.x, row.plus.x, row.minus.stats.mean, row.plus.stats.mean);
   row.b10_elasticity =
       log_slope(row.minus.x, row.plus.x, b10_of(row.minus.stats), b10_of(row.plus.stats));
-  if (u != nullptr) {
-    row.tornado_low = run_fixed(c, path, quantile(u->distribution, s.q_low), o);
-    row.tornado_high = run_fixed(c, path, quantile(u->distribution, s.q_high), o);
+  if (p.tornado_low && p.tornado_high) {
+    row.tornado_low = run_fixed(c, p.path, *p.tornado_low, o);
+    row.tornado_high = run_fixed(c, p.path, *p.tornado_high, o);
   }
   return row;
 }
@@ -99,19 +139,10 @@ ElasticityStudy run_elasticity(const Config& c, const ElasticitySettings& s,
   }
   ElasticityStudy e;
   e.settings = s;
-  // Validate every path at both steps before the long runs (fails fast, nothing written).
-  for (const auto& p : paths) {
-    if (find_uncertain(c, p) == nullptr) {
-      const auto v = config_number(c, p);
-      if (v) {
-        const ConfigOverride lo{p, *v * (1.0 - s.step)}, hi{p, *v * (1.0 + s.step)};
-        apply_overrides(c, {&lo, 1});
-        apply_overrides(c, {&hi, 1});
-      }
-    }
-  }
+  std::vector<RowPlan> plans;
+  for (const auto& p : paths) plans.push_back(plan_row(c, p, s));
   e.base = run_life(c, o).stats;
-  for (const auto& p : paths) e.rows.push_back(row_for(c, p, s, o));
+  for (const auto& p : plans) e.rows.push_back(run_row(c, p, o));
   return e;
 }
 

@@ -7,11 +7,13 @@
 // both points; sweep.hpp). For an uncertain input, x0 is its median and the runs fix it at
 // x0 (1 ± h) while the other inputs stay random (the statistics are conditional on it); for a
 // named config value, x0 is the value in the config. E is null when S is 0 or censored at
-// either point (ln S undefined) or x0 = 0. An input that the model rounds (a class, M) gives
-// E = 0 when x0 (1 ± h) rounds to x0: use the tornado or a sweep for those.
+// either point (ln S undefined) or x0 = 0. A whole-number key (a class, M: an integer in the
+// config) is differenced at whole values: x0 rounded, x± = round(x0 (1 ± h)) but at least one
+// step from x0 (a class ±1), and E uses the ln x of the values actually run.
 //
 // Tornado data (uncertain inputs): the statistics with the input fixed at its q_low and q_high
-// quantiles (default 10 % / 90 %), against the unconditional run.
+// quantiles (default 10 % / 90 %; rounded for a whole-number key), against the unconditional
+// run. Every point of every row is validated before the first run.
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,7 +42,7 @@ struct ElasticityRow {
   std::string unit;
   bool uncertain = false;  // nominal = median of its distribution, else the config's value
   double nominal = 0.0;
-  StatAt minus, plus;  // at x0 (1 - h), x0 (1 + h)
+  StatAt minus, plus;  // at x0 (1 - h), x0 (1 + h) (whole values for a whole-number key)
   std::optional<double> mean_elasticity;
   std::optional<double> b10_elasticity;
   std::optional<StatAt> tornado_low, tornado_high;  // uncertain inputs only

@@ -48,10 +48,12 @@ TEST_CASE("An override is validated like input", "[override]") {
   const Config base = load_config_string(baseline_text(), "baseline.toml");
   // Out of the reader's range: the message names the path and the value.
   const std::string range = override_error(base, "life.trajectory.start_class", 20);
-  CHECK_THAT(range, Catch::Contains("life.trajectory.start_class = 20"));
-  CHECK_THAT(range, Catch::Contains("start_class"));
+  CHECK_THAT(range, Catch::StartsWith("life.trajectory.start_class = 20: "));
+  CHECK_THAT(range, Catch::Contains("key 'life.trajectory.start_class'"));
+  CHECK_THAT(range, Catch::Contains("value 20 is out of range; allowed: [0, 12]"));
   // Cross-field check (validate.cpp): Ka must exceed Km = 15.
-  CHECK_THAT(override_error(base, "valve.torque_motor.Ka", 10.0), Catch::Contains("must exceed"));
+  CHECK_THAT(override_error(base, "valve.torque_motor.Ka", 10.0),
+             Catch::Contains("Ka = 10 N·m/rad must exceed Km = 15 N·m/rad"));
   // An integer key given a fraction.
   CHECK_THAT(override_error(base, "life.trajectory.start_class", 4.5),
              Catch::Contains("start_class = 4.5"));
@@ -76,8 +78,18 @@ TEST_CASE("An uncertain input is fixed at the value, checked against its range",
   CHECK(quantile(p->distribution, 0.3) == 2.5);
   CHECK(c.uncertainty.size() == base.uncertainty.size());  // the plan keeps its dimensions
   CHECK(find_uncertain(c, "erosion.C")->distribution.kind() == DistributionKind::lognormal);
-  CHECK_THAT(override_error(base, "clamping.geometry.clearance_um", -1.0),
-             Catch::Contains("clearance_um = -1"));
+  const std::string negative = override_error(base, "clamping.geometry.clearance_um", -1.0);
+  CHECK_THAT(negative, Catch::Contains("clearance_um = -1"));
+  CHECK_THAT(negative, Catch::Contains("outside what the key allows (> 0 µm)"));
+  // The fixed value meets the cross-field rules too: uq-baseline's Markov chain never goes
+  // below min_class = 4 (configs/uq-baseline.toml), so a start class of 3 is refused.
+  const std::string below = override_error(base, "life.trajectory.start_class", 3);
+  CHECK_THAT(below, Catch::StartsWith("life.trajectory.start_class = 3: "));
+  CHECK_THAT(below, Catch::Contains("start class 3 outside [4, 12]"));
+  CHECK(override_error(base, "life.trajectory.start_class", 4).empty());
+  // A sampled class is rounded, but a fixed one must be whole.
+  CHECK_THAT(override_error(base, "life.trajectory.start_class", 4.5),
+             Catch::Contains("expected an integer, got 4.5"));
 }
 
 TEST_CASE("Config values and number lists", "[override]") {

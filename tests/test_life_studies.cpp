@@ -121,6 +121,34 @@ TEST_CASE("Tornado rows for uncertain inputs at their 10 % / 90 % quantiles", "[
   CHECK(*r.mean_elasticity < -1.0);
 }
 
+TEST_CASE("A whole-number input is differenced at whole values, one class either side",
+          "[studies]") {
+  // uq-baseline samples the start class from uniform(4.5, 7.5), rounded: median 6, and
+  // 6 (1 ± 0.05) would round back to 6 (an elasticity of exactly 0 before this rule).
+  const Config c = load_config(kUq);
+  ElasticitySettings s;
+  s.uncertain_inputs = false;
+  s.params = {"life.trajectory.start_class"};
+  const ElasticityStudy e = run_elasticity(c, s, samples(1000));
+  REQUIRE(e.rows.size() == 1);
+  const ElasticityRow& r = e.rows[0];
+  CHECK(r.nominal == 6.0);
+  CHECK(r.minus.x == 5.0);
+  CHECK(r.plus.x == 7.0);
+  CHECK(r.tornado_low->x == 5.0);   // 10 % quantile 4.8, rounded
+  CHECK(r.tornado_high->x == 7.0);  // 90 % quantile 7.2, rounded
+  // The same points as a sweep over the class (common random numbers: bit-identical).
+  const auto sweep = run_sweep(c, "life.trajectory.start_class", {5, 7}, samples(1000));
+  CHECK(r.minus.stats.mean == sweep[0].stats.mean);
+  CHECK(r.plus.stats.mean == sweep[1].stats.mean);
+  // Dirtier oil, shorter life; E uses ln 7 - ln 5.
+  REQUIRE(r.mean_elasticity.has_value());
+  CHECK(*r.mean_elasticity ==
+        Approx(std::log(sweep[1].stats.mean / sweep[0].stats.mean) / std::log(7.0 / 5.0))
+            .epsilon(1e-12));
+  CHECK(*r.mean_elasticity < 0.0);
+}
+
 TEST_CASE("Requirement inversion over the class returns the boundary of an independent scan",
           "[studies]") {
   const Config c = load_config(kUq);

@@ -34,7 +34,7 @@ const fs::path& uq_dir() {
                 .exit_code == 0);
     REQUIRE(run("elasticity " + kUq + " --samples 500" + out).exit_code == 0);
     REQUIRE(run("require " + kUq +
-                " --b10 2000 --confidence 0.9 --vary life.trajectory.start_class --range 3,8 "
+                " --b10 2000 --confidence 0.9 --vary life.trajectory.start_class --range 4,8 "
                 "--samples 500" +
                 out)
                 .exit_code == 0);
