@@ -64,6 +64,7 @@ void run_elasticity_command(const ElasticityOptions& o) {
   s.uncertain_inputs = !o.no_inputs;
   s.params = o.params;
   const Config c = load_config(o.config);
+  check_study_output_dir(o.out);  // before the first run
   const RunOverrides ro{o.samples, o.seed, o.threads, o.plan};
   nlohmann::json j = study_header(c, ro, "elasticity");
   const ElasticityStudy e = run_elasticity(c, s, ro);

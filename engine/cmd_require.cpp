@@ -77,6 +77,7 @@ void run_require_command(const RequireOptions& o) {
   }
   s.tolerance = o.tolerance;
   const Config c = load_config(o.config);
+  check_study_output_dir(o.out);  // before the first run
   const RunOverrides ro{o.samples, o.seed, o.threads, o.plan};
   nlohmann::json j = study_header(c, ro, "require");
   j.update(requirement_json(invert_requirement(c, s, ro)));

@@ -90,6 +90,8 @@ void run_monte_carlo(RunOptions o) {
   const Config c = load_config(o.config);
   if (o.report && o.out.empty()) throw InputError("--report needs --out DIR");
   if (o.samples_csv && o.out.empty()) throw InputError("--samples-csv needs --out DIR");
+  const bool root = is_output_rank();
+  if (root) check_output_dir(o.out);
   PreparedRun run = prepare_run(c, {o.samples, o.seed, o.threads, o.plan});
   const RunIdentity identity =
       run_identity(c.sha256, run.meta.plan, run.meta.requested_samples, run.settings);
@@ -98,17 +100,16 @@ void run_monte_carlo(RunOptions o) {
     run.meta.config = ck->header.config;  // as the run that started reported it
     run.settings.resume = &ck->state;
   }
-  const bool root = is_output_rank();
   std::unique_ptr<SamplesCsv> csv;
   if (o.samples_csv && root) {
-    fs::create_directories(o.out);
+    create_output_dir(o.out);
     const fs::path path = fs::path(o.out) / "samples.csv";
     csv = ck ? std::make_unique<SamplesCsv>(path, run, ck->header.samples_csv_bytes)
              : std::make_unique<SamplesCsv>(path, run);
     run.settings.on_sample = [&csv](std::uint64_t i, const SampleResult& r) { csv->add(i, r); };
   }
   if (!o.out.empty() && root) {
-    fs::create_directories(o.out);
+    create_output_dir(o.out);
     // The config as read, beside its results: `report` and `--resume` work from DIR alone.
     if (!ck) write_file_atomic(fs::path(o.out) / "config.toml", c.source_text);
     const CheckpointHeader header{identity, run.meta.config, 0};

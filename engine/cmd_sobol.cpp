@@ -73,6 +73,7 @@ SobolTarget make_target(const SobolOptions& o, SobolSettings& s) {
     return t;
   }
   const Config c = load_config_string(text, o.config);
+  check_study_output_dir(o.out);  // before the first run
   t.sha256 = c.sha256;
   t.life = prepare_run(c, {std::nullopt, o.seed, o.threads, std::nullopt});
   for (const auto& in : t.life->inputs) {

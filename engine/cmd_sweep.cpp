@@ -58,6 +58,7 @@ void run_sweep_command(const SweepOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<double> values = parse_number_list(o.values, "--values");
   const Config c = load_config(o.config);
+  check_study_output_dir(o.out);  // before the first run
   const RunOverrides ro{o.samples, o.seed, o.threads, o.plan};
   nlohmann::json j = study_header(c, ro, "sweep");
   const std::vector<SweepPoint> points = run_sweep(c, o.param, values, ro);

@@ -1,8 +1,10 @@
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "engine/cli.hpp"
 #if SERVOLIFE_MPI
+#include "engine/mpi_rank.hpp"
 #include "engine/mpi_session.hpp"
 #endif
 
@@ -14,6 +16,12 @@ int main(int argc, char** argv) {
     return servolife::run_cli(argc, argv);
   } catch (const std::exception& e) {
     // Anything reaching here is an internal error, not bad input.
+#if SERVOLIFE_MPI
+    // One rank alone failing must end the job, not leave the others waiting for it.
+    if (servolife::mpi_ranks() > 1) {
+      servolife::mpi_abort((std::string("internal error: ") + e.what()).c_str(), 1);
+    }
+#endif
     std::cerr << "servolife: internal error: " << e.what() << '\n';
     return 1;
   }

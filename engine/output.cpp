@@ -4,6 +4,8 @@
 #include <sstream>
 #include <system_error>
 
+#include <unistd.h>
+
 #include <fmt/format.h>
 
 #include "engine/input_error.hpp"
@@ -35,6 +37,42 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
   if (ec) {
     fs::remove(tmp, ec);
     throw InputError(fmt::format("{}: cannot rename into place: {}", path.string(), ec.message()));
+  }
+}
+
+void check_output_dir(const std::filesystem::path& dir, std::string_view option) {
+  namespace fs = std::filesystem;
+  if (dir.empty()) return;
+  std::error_code ec;
+  // The directory itself, else its nearest existing ancestor, which the run would create in.
+  fs::path existing = fs::absolute(dir, ec);
+  while (!existing.empty() && !fs::exists(existing, ec)) {
+    if (existing == existing.parent_path()) break;
+    existing = existing.parent_path();
+  }
+  const auto refuse = [&](std::string_view why) {
+    return InputError(
+        fmt::format("{} {}: {}; allowed: a directory that exists or can be created, "
+                    "and can be written",
+                    option, dir.string(), why));
+  };
+  if (!fs::is_directory(existing, ec)) {
+    throw refuse(existing == fs::absolute(dir, ec)
+                     ? "exists and is not a directory"
+                     : fmt::format("{} is not a directory", existing.string()));
+  }
+  if (::access(existing.c_str(), W_OK | X_OK) != 0) {
+    throw refuse(fmt::format("{} is not writable", existing.string()));
+  }
+}
+
+void create_output_dir(const std::filesystem::path& dir, std::string_view option) {
+  check_output_dir(dir, option);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    throw InputError(
+        fmt::format("{} {}: cannot create the directory: {}", option, dir.string(), ec.message()));
   }
 }
 

@@ -11,6 +11,10 @@
 
 namespace servolife {
 
+void check_study_output_dir(const std::string& dir) {
+  if (is_output_rank()) check_output_dir(dir);
+}
+
 void emit_study_result(const nlohmann::json& document, const StudyOutput& out,
                        const std::string& text) {
   const std::filesystem::path path = std::filesystem::path(out.dir) / out.file;

@@ -15,6 +15,9 @@ struct StudyOutput {
   bool json = false;
 };
 
+// --out DIR checked (check_output_dir, on the rank that writes) before the study's first run.
+void check_study_output_dir(const std::string& dir);
+
 void emit_study_result(const nlohmann::json& document, const StudyOutput& out,
                        const std::string& text);
 

@@ -1,6 +1,7 @@
 // The Monte-Carlo and life commands of the built binary (run, life, replay, curves): output
 // documents, determinism across thread counts, and input errors (exit 2, nothing written).
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -139,6 +140,29 @@ TEST_CASE("run: bad input exits 2 with a clear message and writes nothing", "[cl
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.err, Catch::Contains("support") && Catch::Contains("clearance_um"));
   CHECK_FALSE(std::filesystem::exists(dir / "summary.json"));
+}
+
+TEST_CASE("--out that cannot be a directory is refused before the first sample", "[cli]") {
+  // It was an internal error (exit 1, a std::filesystem message) after the config loaded.
+  const auto file = temp_path("out_is_a_file");
+  std::ofstream(file) << "kept\n";
+  for (const std::string& cmd :
+       {"run " + kUq + " --samples 100",
+        "sweep " + kUq +
+            " --param life.wear_density "
+            "--values 7000 --samples 100",
+        "elasticity " + kUq + " --samples 100", "sobol " + kUq + " --base 8"}) {
+    INFO(cmd);
+    Result r = run(cmd + " --out " + file.string());
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.err, Catch::Contains("--out " + file.string() +
+                                      ": exists and is not a directory; allowed: a directory"));
+    r = run(cmd + " --out " + (file / "sub").string());
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.err, Catch::Contains(file.string() + " is not a directory"));
+  }
+  CHECK(read_file(file) == "kept\n");
+  std::filesystem::remove(file);
 }
 
 TEST_CASE("no arguments prints usage, --version", "[cli]") {

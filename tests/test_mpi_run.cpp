@@ -202,3 +202,27 @@ TEST_CASE("sobol and sweep under mpirun -np 2 give the single-process JSON", "[m
     fs::remove_all(multi);
   }
 }
+
+TEST_CASE("an input error one rank alone finds ends the whole job with exit 2, no hang", "[mpi]") {
+  // Rank 0 alone checks --out (it alone writes); the other ranks are already waiting for
+  // batches. Before the abort they waited for ever (timeout's 124 here).
+  const fs::path file = temp_path("mpi_out_is_a_file");
+  std::ofstream(file) << "not a directory\n";
+  const fs::path err = temp_path("mpi_input_error_stderr.txt");
+  const std::string tail = " 2>" + err.string() + " >/dev/null";
+  const std::string timeout = "timeout 60 ";
+  CHECK(shell(timeout + mpirun(2) + " run " + kUq + " --samples 1000 --out " + file.string() +
+              tail) == 2);
+  CHECK_THAT(read_file(err),
+             Catch::Contains("--out " + file.string() + ": exists and is not a directory"));
+  CHECK(shell(timeout + mpirun(2) + " sweep " + kUq +
+              " --param life.wear_density --values 7000 --samples 1000 --out " + file.string() +
+              tail) == 2);
+  CHECK_THAT(read_file(err), Catch::Contains("exists and is not a directory"));
+  // Found by every rank: refused the same way.
+  CHECK(shell(timeout + mpirun(2) + " run " + kUq + " --samples 1000 --samples-csv" + tail) == 2);
+  CHECK_THAT(read_file(err), Catch::Contains("--samples-csv needs --out DIR"));
+  CHECK(read_file(file) == "not a directory\n");
+  fs::remove(file);
+  fs::remove(err);
+}
