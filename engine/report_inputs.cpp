@@ -215,7 +215,7 @@ ReportInputs load_report_inputs(const std::filesystem::path& dir, std::string ge
   }
   check_summary(in.summary, summary_file);
   struct stat st {};
-  in.run_date = json_text(in.summary, "/run_date", "");
+  in.run_date = json_text(in.summary, "/timing/finished_utc", "");  // runs since 0.1.0's
   if (in.run_date.empty() && ::stat(summary_file.c_str(), &st) == 0) {
     in.run_date = utc_text(st.st_mtime) + " (summary.json written)";
   }

@@ -1,7 +1,9 @@
 #include "engine/summary.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <ctime>
 
 #include <fmt/format.h>
 
@@ -137,6 +139,15 @@ std::string life_fits_text(const LifeAnalysis& a) {
 }
 
 }  // namespace
+
+std::string utc_timestamp(std::chrono::system_clock::time_point t) {
+  const std::time_t seconds = std::chrono::system_clock::to_time_t(t);
+  std::tm tm{};
+  gmtime_r(&seconds, &tm);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return text;
+}
 
 nlohmann::json life_json(const LifeStatistics& s) {
   return {{"mean", s.mean},
@@ -282,7 +293,8 @@ nlohmann::json summary_json(const RunMetadata& meta, const std::vector<Uncertain
   j["timing"] = {
       {"seconds", r.elapsed_s},
       {"samples_per_s", r.elapsed_s > 0 ? static_cast<double>(s.samples) / r.elapsed_s : 0.0},
-      {"threads", r.threads}};
+      {"threads", r.threads},
+      {"finished_utc", utc_timestamp(std::chrono::system_clock::now())}};
   require_finite_json(j, "summary.json");  // never a silent NaN/Inf in the output
   return j;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // The result documents of a Monte-Carlo run: summary.json (schema in the README) and the
 // readable summary printed on stdout.
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,9 @@ struct RunMetadata {
   std::string trajectory;
   std::string version;
 };
+
+// ISO 8601 UTC, to the second ("2026-12-14T23:45:12Z"): summary.json's timing.finished_utc.
+std::string utc_timestamp(std::chrono::system_clock::time_point t);
 
 // Statistics with the reliability grid chosen from the data (0 to the largest failure life,
 // capped at the horizon).

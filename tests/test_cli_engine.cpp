@@ -1,7 +1,9 @@
 // The Monte-Carlo and life commands of the built binary (run, life, replay, curves): output
 // documents, determinism across thread counts, and input errors (exit 2, nothing written).
+#include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -65,6 +67,14 @@ TEST_CASE("run --json: the documented summary schema", "[cli]") {
   REQUIRE(rel["flights"].size() == rel["R"].size());
   CHECK(rel["R"][0].get<double>() == Approx(1.0).margin(0.2));  // R(0): only new-valve failures
   for (const char* k : {"seconds", "samples_per_s", "threads"}) CHECK(j["timing"].contains(k));
+  // When the run finished, ISO 8601 UTC to the second, and this year (the clock of the
+  // machine that ran the test, read after the run).
+  const std::string finished = j["timing"]["finished_utc"].get<std::string>();
+  CHECK(std::regex_match(finished, std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)")));
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  CHECK(std::stoi(finished.substr(0, 4)) == tm.tm_year + 1900);
   CHECK(j["inputs"].size() == 14);  // the uq-baseline uncertainty set
   // samples.csv: a header and one row per sample, in index order.
   const std::string csv = read_file(dir / "samples.csv");

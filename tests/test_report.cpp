@@ -188,6 +188,7 @@ TEST_CASE("report.md carries summary.json's numbers", "[report]") {
   CHECK(std::stod(md_row(md, "censored fraction")[1]) ==
         Approx(100 * s["censored_fraction"].get<double>()).margin(0.05));
   CHECK(md_row(md, "samples N")[1] == std::to_string(s["samples"].get<std::uint64_t>()));
+  CHECK(md_row(md, "run date")[1] == s["timing"]["finished_utc"].get<std::string>());
   // The fitted Weibull shape, printed to 4 significant digits (the life_fits block of the run).
   REQUIRE(s["life_fits"]["weibull"]["fitted"].get<bool>());
   const std::string shape =
