@@ -25,7 +25,6 @@ namespace servolife {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr int kClassSlots = kGjbMaxCode - kGjbMinCode + 1;
 
 static_assert(static_cast<int>(FailureMode::erosion) == static_cast<int>(LimitingMode::erosion));
 static_assert(static_cast<int>(FailureMode::clamping) == static_cast<int>(LimitingMode::clamping));
@@ -562,27 +561,29 @@ SampleResult LifeEvaluator::evaluate_sample(std::uint64_t seed, std::uint64_t in
   return r;
 }
 
-void LifeEvaluator::evaluate(std::uint64_t seed, std::uint64_t first, std::span<const double> u,
-                             std::span<SampleResult> out, BatchScratch& scratch) const {
+template <class Laps>
+void LifeEvaluator::evaluate_batch(std::uint64_t seed, std::uint64_t first,
+                                   std::span<const double> u, std::span<SampleResult> out,
+                                   BatchScratch& scratch, Laps& laps) const {
   Workspace& w = scratch.workspace<Workspace>();
   w.model = nominal_;
   const std::size_t d = inputs_.size();
-  NoLaps laps;
   for (std::size_t r = 0; r < out.size(); ++r) {
     out[r] = evaluate_sample(seed, first + r, u.data() + r * d, w, nullptr, laps);
   }
 }
 
+void LifeEvaluator::evaluate(std::uint64_t seed, std::uint64_t first, std::span<const double> u,
+                             std::span<SampleResult> out, BatchScratch& scratch) const {
+  NoLaps laps;
+  evaluate_batch(seed, first, u, out, scratch, laps);
+}
+
 void LifeEvaluator::evaluate_timed(std::uint64_t seed, std::uint64_t first,
                                    std::span<const double> u, std::span<SampleResult> out,
                                    BatchScratch& scratch, StageTimes& times) const {
-  Workspace& w = scratch.workspace<Workspace>();
-  w.model = nominal_;
-  const std::size_t d = inputs_.size();
   StageLaps laps{times};
-  for (std::size_t r = 0; r < out.size(); ++r) {
-    out[r] = evaluate_sample(seed, first + r, u.data() + r * d, w, nullptr, laps);
-  }
+  evaluate_batch(seed, first, u, out, scratch, laps);
 }
 
 SampleTrace LifeEvaluator::trace(std::uint64_t seed, std::uint64_t index,

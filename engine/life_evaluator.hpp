@@ -124,6 +124,9 @@ class LifeEvaluator final : public BatchEvaluator {
   template <class Laps>  // Laps::lap(SampleStage): end of a stage (no-op outside bench)
   SampleResult evaluate_sample(std::uint64_t seed, std::uint64_t index, const double* u,
                                Workspace& w, SampleTrace* trace, Laps& laps) const;
+  template <class Laps>  // a batch of samples first, first + 1, ... (evaluate, evaluate_timed)
+  void evaluate_batch(std::uint64_t seed, std::uint64_t first, std::span<const double> u,
+                      std::span<SampleResult> out, BatchScratch& scratch, Laps& laps) const;
   void apply_inputs(const double* u, Workspace& w, SampleTrace* trace) const;
   double sample_erosion(std::uint64_t seed, std::uint64_t index, Workspace& w) const;
   void sample_clamping(std::uint64_t seed, std::uint64_t index, Workspace& w) const;
