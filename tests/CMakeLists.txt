@@ -19,6 +19,13 @@ foreach(src IN LISTS TEST_SOURCES)
   if(semicolon_names)
     message(FATAL_ERROR "${src}: a TEST_CASE name contains ';' (ctest would never run it)")
   endif()
+  # ctest passes the name to the test program, and Catch reads a name that starts with '-'
+  # as an option ("--help ..." printed the help and passed; "--out ..." ran every test case
+  # of the file into a report file named after the rest).
+  file(STRINGS ${src} option_names REGEX "TEST_CASE\\(\"-")
+  if(option_names)
+    message(FATAL_ERROR "${src}: a TEST_CASE name starts with '-' (Catch takes it as an option)")
+  endif()
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE servolife_engine servolife_catch_main servolife_warnings)
   target_compile_definitions(${name} PRIVATE

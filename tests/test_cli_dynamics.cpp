@@ -97,7 +97,7 @@ TEST_CASE("bad input exits 2 with a clear message", "[cli]") {
   CHECK(run("step /nonexistent.toml").exit_code == 2);
 }
 
-TEST_CASE("--help exits 0 for every dynamics command", "[cli]") {
+TEST_CASE("every dynamics command exits 0 for --help", "[cli]") {
   for (const char* cmd : {"step", "sensitivity", "threshold"}) {
     const Result r = run(std::string(cmd) + " --help");
     CHECK(r.exit_code == 0);

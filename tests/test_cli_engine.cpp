@@ -152,7 +152,7 @@ TEST_CASE("run: bad input exits 2 with a clear message and writes nothing", "[cl
   CHECK_FALSE(std::filesystem::exists(dir / "summary.json"));
 }
 
-TEST_CASE("--out that cannot be a directory is refused before the first sample", "[cli]") {
+TEST_CASE("run and the studies refuse an --out that cannot be a directory, before any sample", "[cli]") {
   // It was an internal error (exit 1, a std::filesystem message) after the config loaded.
   const auto file = temp_path("out_is_a_file");
   std::ofstream(file) << "kept\n";
