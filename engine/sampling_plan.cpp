@@ -8,6 +8,9 @@
 #include <string>
 #include <utility>
 
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/collaborative_call_once.h>
+#include <oneapi/tbb/parallel_for.h>
 #include <boost/random/uniform_int_distribution.hpp>
 
 #include "engine/random_streams.hpp"
@@ -25,9 +28,40 @@ constexpr std::size_t kPruneEvery = 64;
 }  // namespace
 
 struct SamplingPlan::LhsCache {
-  std::mutex mutex;
-  std::vector<std::weak_ptr<const LhsBlock>> live;
+  // One block's strata, computed once by the first cursor that asks; a cursor that asks
+  // while it is being computed joins the work (tbb::collaborative_call_once) instead of
+  // waiting idle, so the one-block design of a fixed N (L = N) is not a serial start.
+  struct Entry {
+    tbb::collaborative_once_flag computed;
+    LhsBlock block;
+  };
+  std::mutex mutex;  // guards `live` only
+  std::vector<std::weak_ptr<Entry>> live;
 };
+
+namespace {
+
+// pi_{b,j} for every dimension j, each from its own stream: the same strata whichever
+// thread shuffles which dimension.
+void shuffle_strata(SamplingPlan::LhsBlock& b, std::size_t dimensions, std::uint64_t lhs_block) {
+  const auto L = static_cast<std::uint32_t>(lhs_block);
+  b.strata.resize(dimensions * L);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, dimensions), [&](const auto& range) {
+    for (std::size_t j = range.begin(); j != range.end(); ++j) {
+      auto first = b.strata.begin() + static_cast<std::ptrdiff_t>(j * L);
+      std::iota(first, first + L, std::uint32_t{0});
+      SampleRng rng =
+          make_rng(b.seed, b.block, Stream::lhs_permutation, static_cast<std::uint32_t>(j));
+      // Fisher-Yates (Durstenfeld): swap element m with a uniform one of [0, m].
+      for (std::uint32_t m = L - 1; m > 0; --m) {
+        boost::random::uniform_int_distribution<std::uint32_t> pick(0, m);
+        std::swap(first[m], first[pick(rng)]);
+      }
+    }
+  });
+}
+
+}  // namespace
 
 std::string_view to_string(PlanKind kind) {
   switch (kind) {
@@ -76,32 +110,29 @@ std::vector<double> SamplingPlan::point(std::uint64_t seed, std::uint64_t index)
 
 std::shared_ptr<const SamplingPlan::LhsBlock> SamplingPlan::lhs_strata(std::uint64_t seed,
                                                                        std::uint64_t block) const {
-  std::lock_guard<std::mutex> lock(cache_->mutex);
-  auto& live = cache_->live;
-  for (const auto& w : live) {
-    if (auto p = w.lock(); p && p->seed == seed && p->block == block) return p;
-  }
-  // Computed under the lock: tokens needing the same block wait instead of duplicating work.
-  auto made = std::make_shared<LhsBlock>();
-  made->seed = seed;
-  made->block = block;
-  const auto L = static_cast<std::uint32_t>(lhs_block_);
-  made->strata.resize(dimensions_ * L);
-  for (std::size_t j = 0; j < dimensions_; ++j) {
-    auto first = made->strata.begin() + static_cast<std::ptrdiff_t>(j * L);
-    std::iota(first, first + L, std::uint32_t{0});
-    SampleRng rng = make_rng(seed, block, Stream::lhs_permutation, static_cast<std::uint32_t>(j));
-    // Fisher-Yates (Durstenfeld): swap element m with a uniform one of [0, m].
-    for (std::uint32_t m = L - 1; m > 0; --m) {
-      boost::random::uniform_int_distribution<std::uint32_t> pick(0, m);
-      std::swap(first[m], first[pick(rng)]);
+  std::shared_ptr<LhsCache::Entry> entry;
+  {
+    std::lock_guard<std::mutex> lock(cache_->mutex);
+    auto& live = cache_->live;
+    for (const auto& w : live) {
+      if (auto p = w.lock(); p && p->block.seed == seed && p->block.block == block) {
+        entry = std::move(p);
+        break;
+      }
+    }
+    if (!entry) {
+      entry = std::make_shared<LhsCache::Entry>();
+      entry->block.seed = seed;  // set before the entry is published; read-only after
+      entry->block.block = block;
+      if (live.size() >= kPruneEvery) {
+        std::erase_if(live, [](const auto& w) { return w.expired(); });
+      }
+      live.push_back(entry);
     }
   }
-  if (live.size() >= kPruneEvery) {
-    std::erase_if(live, [](const auto& w) { return w.expired(); });
-  }
-  live.push_back(made);
-  return made;
+  tbb::collaborative_call_once(entry->computed,
+                               [&] { shuffle_strata(entry->block, dimensions_, lhs_block_); });
+  return {entry, &entry->block};  // aliasing: the block lives while a cursor holds it
 }
 
 PlanCursor::PlanCursor(const SamplingPlan& plan) : plan_(&plan) {

@@ -60,7 +60,8 @@ class SamplingPlan {
   std::vector<double> point(std::uint64_t seed, std::uint64_t index) const;
 
   // Strata of one LHS block, dimension-major (strata[j * L + k] = pi_{b,j}(k)). Shared by
-  // all cursors of the plan (computed once under a lock, kept while a cursor holds it).
+  // all cursors of the plan (computed once, in parallel over the dimensions, with every
+  // cursor that asks meanwhile joining in; kept while a cursor holds it).
   struct LhsBlock {
     std::uint64_t seed = 0;
     std::uint64_t block = 0;
