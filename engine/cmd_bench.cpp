@@ -1,9 +1,11 @@
 // `servolife bench [CONFIG...]`: throughput of the real Monte-Carlo pipeline (run_samples on
 // the config's evaluator and plan) at each thread count, and where a sample's time goes.
 //  - Throughput: per config and thread count, one warm-up run (a tenth of the samples, at
-//    least one batch), then `repeat` timed runs of N samples; the median of their samples/s
-//    (accumulated samples / run_samples' elapsed time), the speed-up over the first thread
-//    count and the parallel efficiency (speed-up / thread ratio).
+//    least one batch), then `repeat` timed runs of N samples, interleaved across the thread
+//    counts; the median and the best of their samples/s (accumulated samples / run_samples'
+//    elapsed time), the speed-up over the first thread count and the parallel efficiency
+//    (speed-up / thread ratio) of each. On a machine shared with other load the best run is
+//    the steadier estimate of what the engine does.
 //  - Stage shares: a separate single-thread pass over the same N samples, batch by batch as
 //    the pipeline does (plan points, LifeEvaluator::evaluate_timed, summarize, merge_batch),
 //    with a steady_clock read at every stage boundary inside the sample (the evaluator's
@@ -53,6 +55,7 @@ struct ThroughputPoint {
   int threads = 0;
   std::vector<double> samples_per_s;  // each timed run
   double median = 0.0;
+  double best = 0.0;  // the fastest run: the one least slowed by the machine's other load
 };
 
 struct StageReport {
@@ -90,19 +93,31 @@ PreparedRun prepared(const Config& c, std::uint64_t samples, int threads) {
   return run;
 }
 
-ThroughputPoint measure_throughput(const Config& c, const BenchOptions& o, int threads) {
-  ThroughputPoint p;
-  p.threads = threads;
+// Every thread count's warm-up, then the timed runs interleaved (1, 2, 1, 2, ...), so that a
+// change of the machine's other load during the measurement falls on every thread count
+// alike instead of on the last one measured.
+std::vector<ThroughputPoint> measure_throughput(const Config& c, const BenchOptions& o) {
+  std::vector<ThroughputPoint> points;
+  std::vector<PreparedRun> runs;
   const std::uint64_t warm = std::max<std::uint64_t>(o.samples / 10, 1024);
-  const PreparedRun warm_run = prepared(c, warm, threads);
-  run_samples(warm_run.settings, *warm_run.evaluator, *warm_run.plan);
-  const PreparedRun run = prepared(c, o.samples, threads);
-  for (int r = 0; r < o.repeat; ++r) {
-    const RunResult result = run_samples(run.settings, *run.evaluator, *run.plan);
-    p.samples_per_s.push_back(static_cast<double>(result.accumulator.count()) / result.elapsed_s);
+  for (int threads : o.threads) {
+    const PreparedRun warm_run = prepared(c, warm, threads);
+    run_samples(warm_run.settings, *warm_run.evaluator, *warm_run.plan);
+    points.push_back({threads, {}, 0.0, 0.0});
+    runs.push_back(prepared(c, o.samples, threads));
   }
-  p.median = median(p.samples_per_s);
-  return p;
+  for (int r = 0; r < o.repeat; ++r) {
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const RunResult result = run_samples(runs[k].settings, *runs[k].evaluator, *runs[k].plan);
+      points[k].samples_per_s.push_back(static_cast<double>(result.accumulator.count()) /
+                                        result.elapsed_s);
+    }
+  }
+  for (ThroughputPoint& p : points) {
+    p.median = median(p.samples_per_s);
+    p.best = *std::max_element(p.samples_per_s.begin(), p.samples_per_s.end());
+  }
+  return points;
 }
 
 // The instrumented single-thread pass (see the file comment).
@@ -159,11 +174,15 @@ nlohmann::json config_json(const std::string& path, const std::vector<Throughput
   const ThroughputPoint& base = points.front();
   for (const ThroughputPoint& p : points) {
     const double speedup = p.median / base.median;
+    const double best_speedup = p.best / base.best;
     tp.push_back({{"threads", p.threads},
                   {"samples_per_s", p.median},
                   {"runs_samples_per_s", p.samples_per_s},
                   {"speedup", speedup},
-                  {"efficiency", speedup * base.threads / p.threads}});
+                  {"efficiency", speedup * base.threads / p.threads},
+                  {"best_samples_per_s", p.best},
+                  {"best_speedup", best_speedup},
+                  {"best_efficiency", best_speedup * base.threads / p.threads}});
   }
   j["throughput"] = tp;
   double total = 0.0;
@@ -186,13 +205,15 @@ nlohmann::json config_json(const std::string& path, const std::vector<Throughput
 }
 
 std::string config_text(const nlohmann::json& j) {
-  std::string s =
-      fmt::format("{}\n  threads  samples/s  speed-up  efficiency  (median of {} runs)\n",
-                  j["config"].get<std::string>(), j["throughput"][0]["runs_samples_per_s"].size());
+  std::string s = fmt::format(
+      "{}\n  threads  samples/s  speed-up  efficiency  |  best run  speed-up  "
+      "(median and best of {} interleaved runs)\n",
+      j["config"].get<std::string>(), j["throughput"][0]["runs_samples_per_s"].size());
   for (const auto& p : j["throughput"]) {
-    s += fmt::format("  {:>7}  {:>9.0f}  {:>7.2f}x  {:>9.0f} %\n", p["threads"].get<int>(),
-                     p["samples_per_s"].get<double>(), p["speedup"].get<double>(),
-                     100.0 * p["efficiency"].get<double>());
+    s += fmt::format("  {:>7}  {:>9.0f}  {:>7.2f}x  {:>9.0f} %  |  {:>8.0f}  {:>7.2f}x\n",
+                     p["threads"].get<int>(), p["samples_per_s"].get<double>(),
+                     p["speedup"].get<double>(), 100.0 * p["efficiency"].get<double>(),
+                     p["best_samples_per_s"].get<double>(), p["best_speedup"].get<double>());
   }
   const auto& st = j["stages"];
   s += fmt::format("  stages (1 thread, instrumented pass, {:.2f} us/sample):\n",
@@ -228,8 +249,7 @@ void run_bench(BenchOptions o) {
   doc["configs"] = nlohmann::json::array();
   for (const std::string& path : o.configs) {
     const Config c = load_config(path);
-    std::vector<ThroughputPoint> points;
-    for (int t : o.threads) points.push_back(measure_throughput(c, o, t));
+    const std::vector<ThroughputPoint> points = measure_throughput(c, o);
     const StageReport stages = measure_stages(c, o.samples);
     nlohmann::json j = config_json(path, points, stages);
     if (!o.json) std::cout << config_text(j) << std::flush;

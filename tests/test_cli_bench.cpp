@@ -25,7 +25,8 @@ TEST_CASE("bench --json: schema and internal consistency", "[cli][bench]") {
     REQUIRE(runs.size() == 3);
     std::vector<double> sorted = runs;
     std::sort(sorted.begin(), sorted.end());
-    CHECK(p["samples_per_s"].get<double>() == sorted[1]);  // the median of 3, exactly
+    CHECK(p["samples_per_s"].get<double>() == sorted[1]);       // the median of 3, exactly
+    CHECK(p["best_samples_per_s"].get<double>() == sorted[2]);  // the fastest run
     CHECK(p["samples_per_s"].get<double>() > 0.0);
   }
   CHECK(c["throughput"][0]["threads"] == 1);
@@ -37,6 +38,13 @@ TEST_CASE("bench --json: schema and internal consistency", "[cli][bench]") {
                                             .epsilon(1e-12));
   CHECK(two["efficiency"].get<double>() ==
         Approx(two["speedup"].get<double>() / 2.0).epsilon(1e-12));
+  CHECK(c["throughput"][0]["best_speedup"].get<double>() == 1.0);
+  CHECK(two["best_speedup"].get<double>() ==
+        Approx(two["best_samples_per_s"].get<double>() /
+               c["throughput"][0]["best_samples_per_s"].get<double>())
+            .epsilon(1e-12));
+  CHECK(two["best_efficiency"].get<double>() ==
+        Approx(two["best_speedup"].get<double>() / 2.0).epsilon(1e-12));
   const auto& st = c["stages"];
   CHECK(st["samples"] == 2048);
   double share = 0.0, us = 0.0;
