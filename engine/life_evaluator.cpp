@@ -191,6 +191,13 @@ double compound_poisson_tail(double mean, double variance, double third_cumulant
 SampleError::SampleError(std::uint64_t s, std::uint64_t i, const std::string& what)
     : std::runtime_error(what), seed(s), index(i) {}
 
+std::string sample_failure_message(const SampleError& e, std::string_view config) {
+  return fmt::format(
+      "sample {} (seed {}) failed: {}\n  replay it with: servolife replay {} --sample {} "
+      "--seed {}",
+      e.index, e.seed, e.what(), config, e.index, e.seed);
+}
+
 struct LifeEvaluator::Workspace {
   SampleModel model;  // the nominal model with the current sample's inputs (apply_inputs)
   std::vector<double> diameters;

@@ -34,6 +34,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "distributions/cleanliness.hpp"
@@ -68,6 +69,9 @@ class SampleError : public std::runtime_error {
   std::uint64_t seed;
   std::uint64_t index;
 };
+
+// "sample I (seed S) failed: WHAT" and the replay command for it (config: the path to name).
+std::string sample_failure_message(const SampleError& e, std::string_view config);
 
 struct SampleTrace {
   std::vector<std::pair<std::string, double>> inputs;     // sampled values, in their config units

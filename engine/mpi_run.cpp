@@ -74,11 +74,7 @@ std::optional<MPI_Status> probe(int source) {
   try {
     std::rethrow_exception(error);
   } catch (const SampleError& e) {
-    mpi_abort(fmt::format("sample {} (seed {}) failed: {}\n  replay it with: servolife replay "
-                          "CONFIG --sample {} --seed {}",
-                          e.index, e.seed, e.what(), e.index, e.seed)
-                  .c_str(),
-              2);
+    mpi_abort(sample_failure_message(e, "CONFIG").c_str(), 2);
   } catch (const std::exception& e) {
     mpi_abort(e.what(), 1);
   }

@@ -100,10 +100,7 @@ PreparedRun prepare_run(const Config& c, const RunOverrides& o) {
 namespace {
 
 InputError sample_failure(const PreparedRun& run, const SampleError& e) {
-  return InputError(fmt::format(
-      "sample {} (seed {}) failed: {}\n  replay it with: servolife replay {} --sample {} "
-      "--seed {}",
-      e.index, e.seed, e.what(), run.meta.config, e.index, e.seed));
+  return InputError(sample_failure_message(e, run.meta.config));
 }
 
 }  // namespace
