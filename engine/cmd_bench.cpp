@@ -129,8 +129,7 @@ StageReport measure_stages(const Config& c, std::uint64_t samples) {
   report.clock_read_s = clock_read_cost();
   const std::size_t batch = run.settings.batch_size;
   const std::size_t D = evaluator.dimensions();
-  const AccumulatorSettings acc_settings{run.settings.horizon, run.settings.exact_storage_cap,
-                                         run.settings.sketch};
+  const AccumulatorSettings acc_settings = accumulator_settings(run.settings);
   Accumulator acc(acc_settings);
   const Accumulator binner(acc_settings);
   PlanCursor cursor = run.plan->cursor();

@@ -211,7 +211,7 @@ void run_worker(const RunSettings& s, const BatchEvaluator& evaluator, const Sam
                 int threads, bool send_results) {
   WorkerQueue queue(s);
   Outbox outbox;
-  const AccumulatorSettings acc{s.horizon, s.exact_storage_cap, s.sketch};
+  const AccumulatorSettings acc = accumulator_settings(s);
   PipelineThread pipeline([&] {
     evaluate_batches(s.seed, threads, evaluator, plan, acc, queue, queue.halt(), [&](Slot& slot) {
       if (slot.skipped) return;
@@ -432,7 +432,7 @@ RunResult run_root(const RunSettings& s, const BatchEvaluator& evaluator, const 
                    ProgressSink* progress, int threads, const std::vector<int>& windows) {
   Coordinator coordinator(s, progress, windows);
   Coordinator::LocalFeed feed(coordinator);
-  const AccumulatorSettings acc{s.horizon, s.exact_storage_cap, s.sketch};
+  const AccumulatorSettings acc = accumulator_settings(s);
   PipelineThread local([&] {
     evaluate_batches(s.seed, threads, evaluator, plan, acc, feed, coordinator.halt(),
                      [&](Slot& slot) { coordinator.add_local(slot); });

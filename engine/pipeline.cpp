@@ -155,7 +155,7 @@ RunResult run_samples(const RunSettings& settings, const BatchEvaluator& evaluat
   const ThreadLimit limit(settings.threads);
   RunSink sink(settings, progress, t0);
   SequentialFeed feed(settings, sink.batches());
-  const AccumulatorSettings acc{settings.horizon, settings.exact_storage_cap, settings.sketch};
+  const AccumulatorSettings acc = accumulator_settings(settings);
   const BatchPipelineStats stats = evaluate_batches(
       settings.seed, limit.threads(), evaluator, plan, acc, feed, sink.halt(), [&sink](Slot& slot) {
         if (slot.skipped) {

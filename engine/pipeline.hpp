@@ -100,6 +100,11 @@ struct RunSettings {
   std::function<void(const PipelineState& state)> on_checkpoint;
 };
 
+// The accumulator a run of these settings fills (horizon, exact-storage cap, sketch).
+inline AccumulatorSettings accumulator_settings(const RunSettings& s) {
+  return {s.horizon, s.exact_storage_cap, s.sketch};
+}
+
 struct RunResult {
   Accumulator accumulator;
   StopReason stop_reason = StopReason::samples_reached;

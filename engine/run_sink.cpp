@@ -9,7 +9,7 @@ namespace servolife {
 namespace {
 
 PipelineState initial_state(const RunSettings& s) {
-  const AccumulatorSettings acc{s.horizon, s.exact_storage_cap, s.sketch};
+  const AccumulatorSettings acc = accumulator_settings(s);
   if (s.resume) {
     if (!(s.resume->accumulator.settings() == acc)) {
       throw std::invalid_argument("run_samples: the resume state has other accumulator settings");
