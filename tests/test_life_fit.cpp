@@ -339,3 +339,32 @@ TEST_CASE("histogram of the positive failure lives", "[life_fit]") {
   // Equal bins of 31.104 from 17.88: counted by hand from the table.
   CHECK(h.counts == std::vector<std::uint64_t>{7, 8, 5, 2, 1});
 }
+
+TEST_CASE("likelihood-ratio coverage of B10 and the shape on small censored samples",
+          "[life_fit]") {
+  // 400 samples of 60 Weibull(beta 1.5, eta 1000) lives, Type-I censored at 1200 h (~27 %
+  // censored): the 90 % likelihood-ratio intervals must cover the true B10 =
+  // eta (-ln 0.9)^(1/beta) and beta in 0.90 +- 3 binomial sd (0.045) of the cases. (LR
+  // intervals are known to hold their level at such n, unlike Fisher's on the shape.)
+  const double beta = 1.5, eta = 1000.0;
+  const double b10 = eta * std::pow(-std::log(0.9), 1.0 / beta);
+  const boost::math::weibull_distribution<double> W(beta, eta);
+  int b10_covered = 0, shape_covered = 0;
+  constexpr int kReps = 400;
+  for (std::uint64_t rep = 0; rep < kReps; ++rep) {
+    const DistributionFit w = fit_distribution(
+        LifeFamily::weibull, simulate(W, 60, 1200.0, 5000 + rep), kNoZero, settings());
+    REQUIRE(w.fitted);
+    const BLifeEstimate& b = w.b_lives[1];
+    REQUIRE(b.p == 0.10);
+    REQUIRE(b.lr_lower.has_value());
+    REQUIRE(b.lr_upper.has_value());
+    b10_covered += *b.lr_lower <= b10 && b10 <= *b.lr_upper;
+    REQUIRE(w.first.lr_lower.has_value());
+    REQUIRE(w.first.lr_upper.has_value());
+    shape_covered += *w.first.lr_lower <= beta && beta <= *w.first.lr_upper;
+  }
+  INFO("B10 covered " << b10_covered << ", shape covered " << shape_covered << " of 400");
+  CHECK(std::abs(b10_covered / double(kReps) - 0.90) < 0.045);
+  CHECK(std::abs(shape_covered / double(kReps) - 0.90) < 0.045);
+}
