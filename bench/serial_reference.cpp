@@ -85,8 +85,7 @@ SampleResult SerialReference::sample(std::uint64_t index) {
 }
 
 Accumulator SerialReference::run() {
-  Accumulator acc(AccumulatorSettings{run_.settings.horizon, run_.settings.exact_storage_cap,
-                                      run_.settings.sketch});
+  Accumulator acc(accumulator_settings(run_.settings));
   for (std::uint64_t i = 0; i < samples(); ++i) acc.add(sample(i));
   return acc;
 }

@@ -50,8 +50,7 @@ TEST_CASE("engine samples equal the serial reference's, bit for bit", "[serial_r
     REQUIRE(result.accumulator.count() == kSamples);
 
     serial::SerialReference reference(c, kSamples);
-    Accumulator acc(AccumulatorSettings{run.settings.horizon, run.settings.exact_storage_cap,
-                                        run.settings.sketch});
+    Accumulator acc(accumulator_settings(run.settings));
     std::uint64_t erosion = 0, clamping = 0;
     for (std::uint64_t i = 0; i < kSamples; ++i) {
       const SampleResult r = as_accumulated(acc, reference.sample(i));
