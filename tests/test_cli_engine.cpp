@@ -152,7 +152,8 @@ TEST_CASE("run: bad input exits 2 with a clear message and writes nothing", "[cl
   CHECK_FALSE(std::filesystem::exists(dir / "summary.json"));
 }
 
-TEST_CASE("run and the studies refuse an --out that cannot be a directory, before any sample", "[cli]") {
+TEST_CASE("run and the studies refuse an --out that cannot be a directory, before any sample",
+          "[cli]") {
   // It was an internal error (exit 1, a std::filesystem message) after the config loaded.
   const auto file = temp_path("out_is_a_file");
   std::ofstream(file) << "kept\n";
@@ -161,7 +162,10 @@ TEST_CASE("run and the studies refuse an --out that cannot be a directory, befor
         "sweep " + kUq +
             " --param life.wear_density "
             "--values 7000 --samples 100",
-        "elasticity " + kUq + " --samples 100", "sobol " + kUq + " --base 8"}) {
+        "elasticity " + kUq + " --samples 100", "sobol " + kUq + " --base 8",
+        "require " + kUq +
+            " --b10 1000 --vary life.trajectory.start_class --range 4,8 "
+            "--samples 100"}) {
     INFO(cmd);
     Result r = run(cmd + " --out " + file.string());
     CHECK(r.exit_code == 2);
