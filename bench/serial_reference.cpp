@@ -35,7 +35,8 @@ double erosion_per_mass_flow(const ErosionParams& e, const ErosionKernel& kernel
                              std::uint64_t seed, std::uint64_t index, std::uint32_t n) {
   SampleRng rng = make_rng(seed, index, Stream::erosion_particles);
   std::vector<double> d(n);
-  for (std::uint32_t k = 0; k < n; ++k) d[k] = mass_quantile(e.size, (k + uniform_open(rng)) / n);
+  for (std::uint32_t k = 0; k < n; ++k) d[k] = (k + uniform_open(rng)) / n;
+  mass_quantiles(e.size, d, d);  // the library's batch quantile, as the engine
   return scale * erosion_rate(kernel, d, 1.0);
 }
 

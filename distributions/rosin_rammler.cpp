@@ -5,7 +5,9 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <span>
 
+#include <Eigen/Core>
 #include <boost/math/distributions/weibull.hpp>
 #include <boost/math/special_functions/expint.hpp>
 #include <boost/math/special_functions/gamma.hpp>
@@ -68,6 +70,30 @@ double mass_quantile(const RosinRammler& rr, double u) {
   // this is the inner loop of the erosion particle sampling). Relative error about
   // (2 + |ln(-ln(1-u))|/n) ulp, below 30 ulp for every u in [2^-53, 1 - 2^-53].
   return rr.mean_diameter * std::exp(std::log(-std::log1p(-u)) / rr.spread);
+}
+
+void mass_quantiles(const RosinRammler& rr, std::span<const double> u, std::span<double> d) {
+  assert(u.size() == d.size());
+  // In blocks of fixed size on the stack (aligned packets, no heap), the tail one by one.
+  // ln(1 - u) by Kahan's log1p: with w = 1 - u rounded, ln(1 - u) = ln(w) (-u) / (w - 1);
+  // u >= 2^-53 keeps w < 1. Then d = dbar exp(ln(-ln(1 - u)) / n), as mass_quantile.
+  constexpr std::size_t kBlock = 16;
+  using Block = Eigen::Array<double, kBlock, 1>;
+  const auto quantiles = [&rr](const Block& x) -> Block {
+    const Block w = 1.0 - x;
+    const Block minus_log1m = (-w.log()) * x / (1.0 - w);
+    return rr.mean_diameter * (minus_log1m.log() / rr.spread).exp();
+  };
+  std::size_t i = 0;
+  for (; i + kBlock <= u.size(); i += kBlock) {
+    Eigen::Map<Block>(d.data() + i) = quantiles(Eigen::Map<const Block>(u.data() + i));
+  }
+  if (i < u.size()) {
+    Block x = Block::Constant(0.5);
+    for (std::size_t k = i; k < u.size(); ++k) x[static_cast<Eigen::Index>(k - i)] = u[k];
+    const Block y = quantiles(x);
+    for (std::size_t k = i; k < u.size(); ++k) d[k] = y[static_cast<Eigen::Index>(k - i)];
+  }
 }
 
 double mass_density(const RosinRammler& rr, double d) {

@@ -2,6 +2,7 @@
 // Rosin-Rammler particle-size distribution (paper Eqs. 27-28), used for erosion particles.
 // Y(d) = exp(-(d/dbar)^n) is the MASS fraction of particles larger than d.
 // Sizes in metres.
+#include <span>
 
 namespace servolife {
 
@@ -15,6 +16,12 @@ double mass_fraction_larger(const RosinRammler& rr, double d);
 
 // Mass-weighted quantile: the size below which a mass fraction u lies (u in [0, 1)).
 double mass_quantile(const RosinRammler& rr, double u);
+
+// mass_quantile of every u (each in (0, 1)) into d, vectorised: Eigen's packet log and exp
+// (SSE2, two doubles at a time) and Kahan's log1p from them. Within a few ulp of the scalar
+// mass_quantile (tests/test_particle_distributions.cpp), not bit-identical to it. u and d may
+// be the same span.
+void mass_quantiles(const RosinRammler& rr, std::span<const double> u, std::span<double> d);
 
 // Mass-weighted probability density [1/m].
 double mass_density(const RosinRammler& rr, double d);

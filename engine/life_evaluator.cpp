@@ -296,9 +296,8 @@ double LifeEvaluator::sample_erosion(std::uint64_t seed, std::uint64_t index, Wo
   const std::uint32_t n = settings_.erosion_particles;
   SampleRng rng = make_rng(seed, index, Stream::erosion_particles);
   w.diameters.resize(n);
-  for (std::uint32_t k = 0; k < n; ++k) {
-    w.diameters[k] = mass_quantile(e.size, (k + uniform_open(rng)) / n);
-  }
+  for (std::uint32_t k = 0; k < n; ++k) w.diameters[k] = (k + uniform_open(rng)) / n;
+  mass_quantiles(e.size, w.diameters, w.diameters);  // vectorised over the n sizes
   const ErosionKernel* kernel = &*shared_kernel_;
   double scale = kernel_C_ > 0.0 ? e.C / kernel_C_ : 0.0;
   if (erosion_kernel_uncertain_) {

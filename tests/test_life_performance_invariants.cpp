@@ -105,8 +105,8 @@ DirectSample direct_sample(const Config& c, const PreparedRun& run, std::uint64_
     SampleRng rng = make_rng(seed, index, Stream::erosion_particles);
     const std::uint32_t n = settings.erosion_particles;
     std::vector<double> d(n);
-    for (std::uint32_t k = 0; k < n; ++k)
-      d[k] = mass_quantile(m.erosion.size, (k + uniform_open(rng)) / n);
+    for (std::uint32_t k = 0; k < n; ++k) d[k] = (k + uniform_open(rng)) / n;
+    mass_quantiles(m.erosion.size, d, d);
     const ErosionKernel kernel = make_erosion_kernel(nominal.degradation.erosion,
                                                      nominal.degradation.erosion.operating_offset);
     out.erosion_rate_per_mass_flow =

@@ -3,6 +3,7 @@
 // (Boost Gauss-Kronrod), the paper's Table 2 and the spec's section 5.
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <boost/math/quadrature/exp_sinh.hpp>
@@ -53,6 +54,33 @@ TEST_CASE("RR mass fraction is e^-1 at dbar and the quantile inverts Eq. 27", "[
     const double d = mass_quantile(kPaperRR, u);
     CHECK(mass_fraction_larger(kPaperRR, d) == Approx(1.0 - u).epsilon(1e-12));
   }
+}
+
+TEST_CASE("RR batch quantiles agree with the scalar quantile to a few ulp", "[rr]") {
+  // mass_quantiles (Eigen packet log/exp, Kahan's log1p) against mass_quantile (glibc), an
+  // independent evaluation of the same formula. Both are within a few ulp of the exact value
+  // in ln(-ln(1-u))/n, so d agrees to ~(8 + |ln(-ln(1-u))| / n) eps relative; allowed 8x that.
+  std::vector<double> u{0x1p-53,     1e-12,        1e-6, 0.5, 1.0 - std::exp(-1.0),
+                        1.0 - 1e-10, 1.0 - 0x1p-53};
+  for (int k = 0; k < 997; ++k) u.push_back((k + 0.37) / 997.0);
+  for (double spread : {0.7, 1.52, 3.0, 10.0}) {
+    const RosinRammler rr{44e-6, spread};
+    std::vector<double> d(u.size());
+    mass_quantiles(rr, u, d);
+    for (std::size_t i = 0; i < u.size(); ++i) {
+      INFO("spread " << spread << ", u " << u[i]);
+      const double scalar = mass_quantile(rr, u[i]);
+      const double arg = std::abs(std::log(-std::log1p(-u[i]))) / spread;
+      const double eps = std::numeric_limits<double>::epsilon();
+      CHECK(std::abs(d[i] / scalar - 1.0) <= 8.0 * (8.0 + arg) * eps);
+    }
+  }
+  // In place (u and d the same span) gives the same values.
+  std::vector<double> in_place = u;
+  mass_quantiles(kPaperRR, in_place, in_place);
+  std::vector<double> separate(u.size());
+  mass_quantiles(kPaperRR, u, separate);
+  CHECK(in_place == separate);
 }
 
 TEST_CASE("RR mass density integrates to the mass fractions (quadrature)", "[rr]") {
