@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -62,6 +63,17 @@ inline std::string bad_config(const std::string& from, const std::string& to,
   const auto path = temp_path("bad.toml");
   std::ofstream(path) << text;
   return path.string();
+}
+
+// The whole of s is one finite number (as a report's cell or an SVG attribute must be).
+inline bool finite_number(const std::string& s) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(s, &used);
+    return used == s.size() && std::isfinite(v);
+  } catch (...) {
+    return false;
+  }
 }
 
 }  // namespace servolife::test

@@ -47,16 +47,6 @@ nlohmann::json summary_of(const fs::path& dir) {
   return nlohmann::json::parse(read_file(dir / "summary.json"));
 }
 
-bool finite_number(const std::string& s) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(s, &used);
-    return used == s.size() && std::isfinite(v);
-  } catch (...) {
-    return false;
-  }
-}
-
 // Checks one SVG: well-formed, every coordinate a finite number, and some plotted data.
 void check_svg(const std::string& svg) {
   std::unique_ptr<XmlElement> root;

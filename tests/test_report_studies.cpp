@@ -61,16 +61,6 @@ nlohmann::json json_of(const fs::path& file) {
   return nlohmann::json::parse(read_file(file));
 }
 
-bool finite_number(const std::string& s) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(s, &used);
-    return used == s.size() && std::isfinite(v);
-  } catch (...) {
-    return false;
-  }
-}
-
 // The <figure id="ID"> SVG of report.html, parsed.
 std::unique_ptr<XmlElement> figure_svg(const std::string& html, const std::string& id) {
   const auto pos = html.find("<figure id=\"" + id + "\"");
