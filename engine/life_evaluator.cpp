@@ -272,7 +272,10 @@ LifeEvaluator::LifeEvaluator(SampleModel nominal, std::vector<UncertainInput> in
   // valve.jet_amplifier.kp, only scales the target gain, class_state).
   bool curve_uncertain = false;
   for (const auto& in : inputs_) curve_uncertain |= in.definition->path.starts_with("pilot_gain.");
-  if (!curve_uncertain) length_bounds_ = make_length_bounds(m.gain);
+  if (!curve_uncertain) {
+    length_bounds_ = make_length_bounds(m.gain);
+    shared_gain_at_zero_ = pilot_gain(m.gain, 0.0);
+  }
 }
 
 LifeEvaluator::~LifeEvaluator() = default;
@@ -521,7 +524,7 @@ SampleResult LifeEvaluator::evaluate_sample(std::uint64_t seed, std::uint64_t in
       dynamics_uncertain_ ? kp_crit_coefficients(m) : std::pair{kp_crit_at_zero_, kp_crit_slope_};
   w.kp_crit_at_zero = kp_at_zero;
   w.kp_crit_slope = kp_slope;
-  w.gain_at_zero = pilot_gain(m.gain, 0.0);
+  w.gain_at_zero = shared_gain_at_zero_ ? *shared_gain_at_zero_ : pilot_gain(m.gain, 0.0);
   for (auto& c : w.classes) c.evaluated = false;
   laps.lap(SampleStage::critical_values);
 

@@ -157,6 +157,7 @@ class LifeEvaluator final : public BatchEvaluator {
   // Lower bounds of Le,crit(kp) on a kp grid, when no gain input is uncertain (else null): an
   // interval whose wear cannot reach the bound needs no root of the gain curve.
   std::shared_ptr<const LengthBounds> length_bounds_;
+  std::optional<double> shared_gain_at_zero_;  // kp(Le = 0), under the same condition
   double critical_length_for_interval(int class_code, Workspace& w, double wear_bound) const;
 };
 
