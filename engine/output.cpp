@@ -45,7 +45,8 @@ void check_output_dir(const std::filesystem::path& dir, std::string_view option)
   if (dir.empty()) return;
   std::error_code ec;
   // The directory itself, else its nearest existing ancestor, which the run would create in.
-  fs::path existing = fs::absolute(dir, ec);
+  const fs::path target = fs::absolute(dir, ec);
+  fs::path existing = target;
   while (!existing.empty() && !fs::exists(existing, ec)) {
     if (existing == existing.parent_path()) break;
     existing = existing.parent_path();
@@ -57,9 +58,8 @@ void check_output_dir(const std::filesystem::path& dir, std::string_view option)
                     option, dir.string(), why));
   };
   if (!fs::is_directory(existing, ec)) {
-    throw refuse(existing == fs::absolute(dir, ec)
-                     ? "exists and is not a directory"
-                     : fmt::format("{} is not a directory", existing.string()));
+    throw refuse(existing == target ? "exists and is not a directory"
+                                    : fmt::format("{} is not a directory", existing.string()));
   }
   if (::access(existing.c_str(), W_OK | X_OK) != 0) {
     throw refuse(fmt::format("{} is not writable", existing.string()));
