@@ -10,6 +10,10 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Static libraries' objects compile without waiting for the libraries they link (the
+# dependency matters only at link time): with make's per-target ordering the
+# distributions <- models <- engine chain otherwise leaves a core idle during each PCH.
+set(CMAKE_OPTIMIZE_DEPENDENCIES ON)
 
 option(SERVOLIFE_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(SERVOLIFE_BUILD_TESTS "Build the Catch2 test suite" ON)
@@ -22,8 +26,11 @@ option(SERVOLIFE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 set(SERVOLIFE_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
 option(SERVOLIFE_FUZZ "Build the libFuzzer targets in tests/fuzz (clang)" OFF)
 if(SERVOLIFE_SANITIZE)
+  # Line tables are all a sanitizer report needs for file:line stack frames; full -g would
+  # also override the variants' -gline-tables-only and cost ~a third of their build time.
   add_compile_options(-fsanitize=${SERVOLIFE_SANITIZE} -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer -g)
+                      -fno-omit-frame-pointer
+                      $<IF:$<CXX_COMPILER_ID:Clang>,-gline-tables-only,-g1>)
   add_link_options(-fsanitize=${SERVOLIFE_SANITIZE})
 endif()
 if(SERVOLIFE_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -72,11 +79,13 @@ set(SERVOLIFE_PCH_DISTRIBUTIONS <algorithm> <array> <cmath> <limits> <map> <opti
 set(SERVOLIFE_PCH_MODELS ${SERVOLIFE_PCH_DISTRIBUTIONS} <boost/math/quadrature/gauss_kronrod.hpp>
     <boost/numeric/odeint.hpp> <Eigen/Dense>)
 set(SERVOLIFE_PCH_ENGINE ${SERVOLIFE_PCH_MODELS} <fmt/format.h> <nlohmann/json.hpp>
-    <toml++/toml.h> <CLI/CLI.hpp> <tbb/parallel_pipeline.h>)
+    <toml++/toml.h> <tbb/parallel_pipeline.h>)
+set(SERVOLIFE_PCH_CLI ${SERVOLIFE_PCH_ENGINE} <CLI/CLI.hpp>)
 if(SERVOLIFE_PCH)
   target_precompile_headers(servolife_distributions PRIVATE ${SERVOLIFE_PCH_DISTRIBUTIONS})
   target_precompile_headers(servolife_models PRIVATE ${SERVOLIFE_PCH_MODELS})
   target_precompile_headers(servolife_engine PRIVATE ${SERVOLIFE_PCH_ENGINE})
+  target_precompile_headers(servolife_cli PRIVATE ${SERVOLIFE_PCH_CLI})
 endif()
 
 if(SERVOLIFE_BUILD_TESTS)

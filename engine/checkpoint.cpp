@@ -145,12 +145,12 @@ std::vector<std::string> identity_differences(const RunIdentity& a, const RunIde
   diff("samples", a.requested_samples, b.requested_samples);
   diff("stopping rule", describe_rule(a.stopping), describe_rule(b.stopping));
   if (!(a.stopping == b.stopping) && describe_rule(a.stopping) == describe_rule(b.stopping)) {
-    out.push_back("stopping rule: check schedule differs");
+    out.emplace_back("stopping rule: check schedule differs");
   }
   diff("batch size", a.batch_size, b.batch_size);
   diff("horizon (flights)", a.horizon, b.horizon);
   diff("exact storage cap", a.exact_storage_cap, b.exact_storage_cap);
-  if (!(a.sketch == b.sketch)) out.push_back("quantile sketch settings differ");
+  if (!(a.sketch == b.sketch)) out.emplace_back("quantile sketch settings differ");
   diff("trace confidence", a.trace_confidence, b.trace_confidence);
   diff("trace growth", a.trace_growth, b.trace_growth);
   return out;

@@ -19,8 +19,6 @@ namespace servolife {
 
 namespace {
 
-constexpr int kWidth = 600;
-constexpr int kHeight = 340;
 const char* const kLife = "life N [flights]";
 
 svg::Style colored(std::size_t i, double width = 1.8, std::string dash = "") {
@@ -147,28 +145,28 @@ ReportFigure reliability_figure(const ReportInputs& in, const LifeFits& fits) {
     f.caption +=
         fmt::format(" Dashed: the {} fit of the positive lives, scaled by 1 − p₀.", fit->name);
   }
-  f.svg = c.render(kWidth, kHeight);
+  f.svg = c.render(svg::kReportChartWidth, svg::kReportChartHeight);
   return f;
 }
 
 // A histogram of the failure lives (positive, not censored).
-struct LifeHistogram {
+struct ReportHistogram {
   std::vector<double> edges, counts;
   std::optional<double> zero_life, censored;
   std::string source;
 };
 
-std::optional<LifeHistogram> life_histogram(const ReportInputs& in) {
+std::optional<ReportHistogram> report_histogram(const ReportInputs& in) {
   if (const auto* h = json_object(in.summary, "/life_histogram")) {
     const auto* edges = json_array(*h, "/edges");
     const auto* counts = json_array(*h, "/counts");
     if (edges && counts && counts->size() + 1 == edges->size() && !counts->empty()) {
-      return LifeHistogram{numbers(*edges), numbers(*counts), json_number(*h, "/zero_life"),
-                           json_number(*h, "/censored"), "summary.json life_histogram"};
+      return ReportHistogram{numbers(*edges), numbers(*counts), json_number(*h, "/zero_life"),
+                             json_number(*h, "/censored"), "summary.json life_histogram"};
     }
   }
   if (!in.samples) return std::nullopt;
-  LifeHistogram h;
+  ReportHistogram h;
   h.source = "samples.csv";
   std::vector<double> lives;
   double zero = 0, censored = 0;
@@ -196,7 +194,7 @@ std::optional<LifeHistogram> life_histogram(const ReportInputs& in) {
 
 ReportFigure histogram_figure(const ReportInputs& in, const LifeFits& fits) {
   ReportFigure f{"histogram", "Life histogram and fitted densities", "", ""};
-  const std::optional<LifeHistogram> h = life_histogram(in);
+  const std::optional<ReportHistogram> h = report_histogram(in);
   if (!h) {
     f.caption =
         "Missing: summary.json has no life_histogram and DIR/samples.csv is absent "
@@ -218,7 +216,7 @@ ReportFigure histogram_figure(const ReportInputs& in, const LifeFits& fits) {
     c.line(fmt::format("{} density × N(1 − p₀)·Δ", fits.fits[k].name), x, y,
            colored(k == 0 ? 1 : 2, 2.0, k == 0 ? "" : "6 3"));
   }
-  f.svg = c.render(kWidth, kHeight);
+  f.svg = c.render(svg::kReportChartWidth, svg::kReportChartHeight);
   f.caption = fmt::format("Failure lives > 0 from {}.", h->source);
   if (h->zero_life) {
     f.caption += fmt::format(" Not shown: {:.0f} lives of 0 (failure at installation, p₀ = {}).",
@@ -278,7 +276,7 @@ ReportFigure weibull_figure(const ReportInputs& in, const LifeFits& fits) {
   svg::Style dots = colored(0);
   dots.marker = 3.2;
   c.scatter(r.kaplan_meier ? "Kaplan–Meier" : "empirical (grid)", x, y, dots);
-  f.svg = c.render(kWidth, kHeight);
+  f.svg = c.render(svg::kReportChartWidth, svg::kReportChartHeight);
   f.caption = fmt::format(
       "ln(−ln R) against ln N for the lives > 0: R conditional on surviving installation, R/(1 − "
       "p₀) with p₀ = {}. A Weibull distribution is a straight line of slope β.",
@@ -318,7 +316,7 @@ ReportFigure modes_by_class_figure(const ReportInputs& in) {
                   {"failures [samples]"}, svg::BarChart::Layout::stacked);
   c.add({"erosion (pilot-stage wear)", erosion, {}, {}, {}, band_style(0, 0.9)});
   c.add({"clamping (spool friction)", clamping, {}, {}, {}, band_style(1, 0.9)});
-  f.svg = c.render(kWidth, kHeight);
+  f.svg = c.render(svg::kReportChartWidth, svg::kReportChartHeight);
   f.caption = "Number of failed samples by the oil class they failed in, stacked by mode.";
   return f;
 }
@@ -343,7 +341,7 @@ ReportFigure mode_share_figure(const ReportInputs& in) {
   }
   svg::BarChart c(f.title, names, "outcome", {"share of samples [%]"});
   c.add({"share", share, {}, lower, upper, band_style(2, 0.85)});
-  f.svg = c.render(kWidth, kHeight);
+  f.svg = c.render(svg::kReportChartWidth, svg::kReportChartHeight);
   f.caption = fmt::format("Share of samples by outcome; whiskers: {} % Clopper–Pearson intervals.",
                           confidence_percent(in.summary));
   return f;
@@ -367,7 +365,7 @@ ReportFigure convergence_figure(const ReportInputs& in) {
                column(*conv, "/b10/upper"), colored(1, 1.2));
   svg::Style b10 = colored(1);
   c.line("B10", n, column(*conv, "/b10/value"), b10);
-  f.svg = c.render(kWidth, kHeight);
+  f.svg = c.render(svg::kReportChartWidth, svg::kReportChartHeight);
   f.caption =
       "Running mean (band: normal interval) and B10 (whiskers: order-statistic bounds) "
       "at the batch boundaries; a B10 beyond the horizon is not drawn.";
@@ -440,7 +438,8 @@ std::vector<ReportFigure> input_figures(const ReportInputs& in) {
   svg::BarChart c(bars.title, names, "", svg::Axis("Spearman rank correlation ρ [–]").range(-1, 1),
                   svg::BarChart::Layout::overlaid, true);
   c.add({"ρ(input, life)", rho, {}, {}, {}, band_style(0, 0.85)});
-  bars.svg = c.render(kWidth, std::max(kHeight, 110 + 22 * static_cast<int>(names.size())));
+  bars.svg = c.render(svg::kReportChartWidth,
+                      std::max(svg::kReportChartHeight, 110 + 22 * static_cast<int>(names.size())));
   bars.caption = fmt::format(
       "Spearman's ρ between each sampled input and the life over {} samples (samples.csv), by "
       "|ρ|: negative means a larger input value shortens the life.",
@@ -460,7 +459,7 @@ std::vector<ReportFigure> input_figures(const ReportInputs& in) {
   dots.opacity = 0.45;
   dots.in_legend = false;
   sc.scatter("", x, y, dots);
-  scatter.svg = sc.render(kWidth, kHeight);
+  scatter.svg = sc.render(svg::kReportChartWidth, svg::kReportChartHeight);
   scatter.caption = fmt::format("{} of the {} samples (every {}{}), ρ = {:.2f}.", x.size(), n,
                                 stride, stride == 1 ? "" : "th", top.rho);
   return {bars, scatter};
@@ -484,7 +483,7 @@ ReportFigure step_figure(const Config& cfg) {
   c.line(fmt::format("demand {:.2f} MPa", st.demand.pressure * 1e-6), ends,
          {st.demand.pressure * 1e-6, st.demand.pressure * 1e-6}, colored(7, 1.1, "5 4"));
   c.line("Ps(t), nonlinear model", t, p, colored(0, 2.0));
-  f.svg = c.render(kWidth, kHeight);
+  f.svg = c.render(svg::kReportChartWidth, svg::kReportChartHeight);
   const auto ms = [](double s) {
     return std::isfinite(s) ? fmt::format("{:.1f} ms", s * 1e3) : std::string("not reached");
   };
@@ -508,7 +507,7 @@ ReportFigure curve_figure(const DegradationModel& m, int cls, const std::string&
     svg::Style dots = colored(0);
     dots.in_legend = false;
     c.scatter("", cv.x, cv.y, dots);
-    f.svg = c.render(kWidth, kHeight);
+    f.svg = c.render(svg::kReportChartWidth, svg::kReportChartHeight);
     f.caption = fmt::format("{} (servolife's model at the config's parameters).", cv.figure);
   } catch (const InputError& e) {
     f.caption = fmt::format("Not available for this config: {}", e.what());

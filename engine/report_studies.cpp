@@ -16,9 +16,6 @@ namespace servolife {
 
 namespace {
 
-constexpr int kWidth = 600;
-constexpr int kHeight = 340;
-
 svg::Style fill(std::size_t i, double opacity) {
   svg::Style s;
   s.color = svg::palette(i);
@@ -112,7 +109,8 @@ StudySection sobol_section(const nlohmann::json& j) {
     bars[1].style = fill(1, 0.85);
     c.add(bars[0]);
     c.add(bars[1]);
-    f.svg = c.render(kWidth + 160, std::max(kHeight, 120 + 34 * static_cast<int>(names.size())));
+    f.svg = c.render(svg::kReportChartWidth + 160,
+                     std::max(svg::kReportChartHeight, 120 + 34 * static_cast<int>(names.size())));
   }
   f.caption = fmt::format(
       "Output {}, base N = {} ({} evaluations, plan {}); whiskers: {} bootstrap intervals "
@@ -171,7 +169,8 @@ StudySection elasticity_section(const nlohmann::json& j) {
     c.add(lo);
     c.add(hi);
     c.reference(fmt::format("all inputs random: {}", format_flights(base)), base);
-    f.svg = c.render(kWidth + 160, std::max(kHeight, 110 + 24 * static_cast<int>(names.size())));
+    f.svg = c.render(svg::kReportChartWidth + 160,
+                     std::max(svg::kReportChartHeight, 110 + 24 * static_cast<int>(names.size())));
     f.caption = fmt::format(
         "Mean life with one input fixed at its {} / {} quantile, the others random, against the "
         "unconditional mean {} flights; sorted by swing.",
@@ -246,7 +245,7 @@ StudySection sweep_section(const nlohmann::json& j) {
         return s;
       }());
     }
-    f.svg = c.render(kWidth, kHeight);
+    f.svg = c.render(svg::kReportChartWidth, svg::kReportChartHeight);
     svg::Chart mc(m.title, svg::Axis(axis), svg::Axis("share of samples [%]").range(0, 100));
     const char* modes[] = {"erosion", "clamping", "censored"};
     for (std::size_t k = 0; k < 3; ++k) {
@@ -254,7 +253,7 @@ StudySection sweep_section(const nlohmann::json& j) {
       for (auto& v : y) v *= 100;
       mc.line(modes[k], x, y, line(k + 3));
     }
-    m.svg = mc.render(kWidth, kHeight);
+    m.svg = mc.render(svg::kReportChartWidth, svg::kReportChartHeight);
   }
   f.caption = fmt::format(
       "{} points, {} samples each, same seed and streams at every point{}; bands: {} intervals.",

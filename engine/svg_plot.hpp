@@ -11,6 +11,10 @@
 
 namespace servolife::svg {
 
+// Size of the report's charts (report_charts.cpp, report_studies.cpp), in px.
+inline constexpr int kReportChartWidth = 600;
+inline constexpr int kReportChartHeight = 340;
+
 // Text escaped for XML character data and attribute values (& < > " ').
 std::string escape_xml(std::string_view text);
 

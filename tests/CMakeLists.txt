@@ -4,6 +4,8 @@ include(Catch)
 
 add_library(servolife_catch_main STATIC catch_main.cpp)
 target_link_libraries(servolife_catch_main PUBLIC Catch2::Catch2)
+# Catch's runner is not worth -O3's compile time (it is compiled once per build).
+set_source_files_properties(catch_main.cpp PROPERTIES COMPILE_OPTIONS -O1)
 
 set(SERVOLIFE_LONG_TESTS test_resource_bounds)
 
