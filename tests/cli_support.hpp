@@ -18,7 +18,11 @@ namespace servolife::test {
 
 inline const std::string kBinary = SERVOLIFE_BINARY;
 inline const std::string kSource = SERVOLIFE_SOURCE_DIR;
-inline const std::string kBaseline = kSource + "/configs/baseline.toml";
+// Namespace-scope paths are built from the macro, never from kSource: the order in which
+// an inline variable and a test file's own constants are initialised is not one that every
+// compiler keeps (clang -O0 initialised a file's `kSource + "..."` first, from an empty
+// kSource).
+inline const std::string kBaseline = SERVOLIFE_SOURCE_DIR "/configs/baseline.toml";
 
 struct Result {
   int exit_code;

@@ -15,8 +15,8 @@ using nlohmann::json;
 using namespace servolife::test;
 
 namespace {
-const std::string kUq = kSource + "/configs/uq-baseline.toml";
-const std::string kPaper = kSource + "/configs/paper-table3.toml";
+const std::string kUq = SERVOLIFE_SOURCE_DIR "/configs/uq-baseline.toml";
+const std::string kPaper = SERVOLIFE_SOURCE_DIR "/configs/paper-table3.toml";
 
 json summary_without_timing(const std::filesystem::path& dir) {
   json j = json::parse(read_file(dir / "summary.json"));

@@ -14,8 +14,8 @@ using namespace servolife::test;
 
 namespace {
 
-const std::string kIshigami = kSource + "/configs/ishigami.toml";
-const std::string kLinear = kSource + "/configs/linear.toml";
+const std::string kIshigami = SERVOLIFE_SOURCE_DIR "/configs/ishigami.toml";
+const std::string kLinear = SERVOLIFE_SOURCE_DIR "/configs/linear.toml";
 
 nlohmann::json without_timing(nlohmann::json j) {
   j.erase("timing");

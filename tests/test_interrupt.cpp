@@ -22,7 +22,7 @@ using namespace servolife::test;
 
 namespace {
 
-const std::string kUq = kSource + "/configs/uq-baseline.toml";
+const std::string kUq = SERVOLIFE_SOURCE_DIR "/configs/uq-baseline.toml";
 constexpr std::uint64_t kSamples = 100000;  // a few seconds: long enough to be interrupted
 
 std::vector<std::string> run_args(const fs::path& dir) {

@@ -23,7 +23,7 @@ using namespace servolife::test;
 
 namespace {
 
-const std::string kUq = kSource + "/configs/uq-baseline.toml";
+const std::string kUq = SERVOLIFE_SOURCE_DIR "/configs/uq-baseline.toml";
 
 // mpirun in a sandbox: no ssh agent, shared memory and self transports, more ranks than
 // cores, as root in CI.

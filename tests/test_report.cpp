@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kUq = kSource + "/configs/uq-baseline.toml";
+const std::string kUq = SERVOLIFE_SOURCE_DIR "/configs/uq-baseline.toml";
 
 // One small real run shared by the test cases (uq-baseline: zero lives, both modes).
 const fs::path& run_dir() {

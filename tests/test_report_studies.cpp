@@ -19,8 +19,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kUq = kSource + "/configs/uq-baseline.toml";
-const std::string kIshigami = kSource + "/configs/ishigami.toml";
+const std::string kUq = SERVOLIFE_SOURCE_DIR "/configs/uq-baseline.toml";
+const std::string kIshigami = SERVOLIFE_SOURCE_DIR "/configs/ishigami.toml";
 
 // A run of uq-baseline plus a sweep, elasticity and requirement in the same DIR.
 const fs::path& uq_dir() {
