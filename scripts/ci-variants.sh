@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # CI variants beyond the Release suite (README "Robustness"), each in its own build directory
-# and building only the targets it needs:
-#   asan   Debug-ish (-O1, line tables) build with -fsanitize=address,undefined -fno-sanitize-recover:
-#          the whole test suite except the tests labelled "long" (tests/CMakeLists.txt)
+# and building only the targets it needs; .ci/run runs all three after the Release suite:
+#   asan   clang build (-O1, line tables) with -fsanitize=address,undefined
+#          -fno-sanitize-recover: the whole test suite except the tests labelled "long"
+#          (tests/CMakeLists.txt)
 #   tsan   ThreadSanitizer on the tests that run oneTBB threads (pipeline, Monte Carlo, CLI)
 #   fuzz   libFuzzer on config loading (tests/fuzz/fuzz_config.cpp) with its seed corpus,
 #          FUZZ_SECONDS (default 60) seconds, ASan+UBSan (built in build-asan with the asan
-#          variant's libraries)
+#          variant's libraries); with all three it runs beside tsan (run_all below)
 # Usage: scripts/ci-variants.sh [asan] [tsan] [fuzz]   (default: all three)
 # Environment: JOBS (default nproc), FUZZ_SECONDS.
 # Needs clang-14 and libclang-rt-14-dev (scripts/bootstrap.sh variants installs them).
@@ -63,13 +64,23 @@ run_tsan() {
     --target servolife ${tsan_tests[*]}"
   # TBB's own synchronisation is not all visible to TSan: tests/tsan.supp silences reports
   # whose frames are all inside libtbb (see the file), nothing of servolife's.
-  local t start
-  for t in "${tsan_tests[@]}"; do
-    start=$SECONDS
-    (cd "$root" && TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$root/tests/tsan.supp" \
-      "$dir/tests/$t")
-    echo "ci-variants: tsan $t took $((SECONDS - start)) s" >&2
-  done
+  # test_cli_engine (the longest) runs beside the other two, which run one after the other:
+  # the programs use at most 2 threads each, so together they fill the 2 cores.
+  local start=$SECONDS status=0
+  run_tsan_program "$dir" test_cli_engine > "$dir/test_cli_engine.log" 2>&1 &
+  local background=$!
+  run_tsan_program "$dir" test_pipeline && run_tsan_program "$dir" test_monte_carlo || status=1
+  if wait "$background"; then tail -n 2 "$dir/test_cli_engine.log"; else
+    cat "$dir/test_cli_engine.log" >&2
+    status=1
+  fi
+  echo "ci-variants: tsan ${tsan_tests[*]} took $((SECONDS - start)) s" >&2
+  return "$status"
+}
+
+run_tsan_program() {  # run_tsan_program BUILD_DIR TEST
+  (cd "$root" && TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$root/tests/tsan.supp" \
+    "$1/tests/$2")
 }
 
 run_fuzz() {
@@ -84,6 +95,30 @@ run_fuzz() {
     -timeout=10 -rss_limit_mb=1024 -max_len=16384 -print_final_stats=1 \
     -artifact_prefix="$scratch/" "$scratch" "$root/tests/fuzz/corpus"
 }
+
+# All three (the default, and CI): libFuzzer is one process, so its FUZZ_SECONDS of wall time
+# run beside the tsan build and programs instead of after them: the variants finish ~40 s
+# sooner on 2 cores, and the fuzzer gets a fair share of them (about two thirds of a core, so
+# fewer inputs than alone: README "Robustness"). Its log is printed when it ends.
+run_all() {
+  run_asan
+  local log=$root/build-asan/fuzz.log
+  bash "${BASH_SOURCE[0]}" fuzz > "$log" 2>&1 &
+  local fuzz=$!
+  local status=0
+  run_tsan || status=1
+  if wait "$fuzz"; then tail -n 12 "$log"; else
+    cat "$log" >&2
+    echo "ci-variants: fuzz failed (log above)" >&2
+    status=1
+  fi
+  return "$status"
+}
+
+if ((${#variants[@]} == 3)) && [ "${variants[*]}" = "asan tsan fuzz" ]; then
+  run_all
+  exit
+fi
 
 for v in "${variants[@]}"; do
   case "$v" in
