@@ -71,7 +71,7 @@ add_subdirectory(engine)
 
 # Precompiled headers: the heavy third-party headers (Boost.Math/Odeint, Eigen, toml++,
 # CLI11, nlohmann-json, fmt, Catch2) once per target instead of once per file. Cuts the build
-# time of every configuration (the CI builds four); no effect on the code.
+# time of every configuration (CI builds three); no effect on the code.
 option(SERVOLIFE_PCH "Precompile the heavy third-party headers" ON)
 set(SERVOLIFE_PCH_DISTRIBUTIONS <algorithm> <array> <cmath> <limits> <map> <optional> <string>
     <vector> <variant> <boost/math/distributions/normal.hpp>

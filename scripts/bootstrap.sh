@@ -2,7 +2,8 @@
 # One-command set-up for a fresh Debian 12 machine:
 #   scripts/bootstrap.sh run   install what is missing, build, run the main job on configs/baseline.toml
 #   scripts/bootstrap.sh test  install what is missing, build, run the whole test suite
-#   scripts/bootstrap.sh variants  install clang for the CI variants, run scripts/ci-variants.sh
+#   scripts/bootstrap.sh variants [asan] [tsan] [fuzz]  install clang for the CI variants, run
+#                              scripts/ci-variants.sh (default: all three)
 # Environment: BUILD_DIR (default build), JOBS (default nproc), CI=true turns warnings into errors.
 set -euo pipefail
 
@@ -42,7 +43,7 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-if [ "$mode" = variants ]; then exec bash "$root/scripts/ci-variants.sh"; fi
+if [ "$mode" = variants ]; then exec bash "$root/scripts/ci-variants.sh" "${@:2}"; fi
 
 werror=OFF
 if [ "${CI:-}" = "true" ]; then werror=ON; fi

@@ -96,13 +96,13 @@ run_fuzz() {
     -artifact_prefix="$scratch/" "$scratch" "$root/tests/fuzz/corpus"
 }
 
-# All three (the default, and CI): libFuzzer is one process, so its FUZZ_SECONDS of wall time
-# run beside the tsan build and programs instead of after them: the variants finish ~40 s
-# sooner on 2 cores, and the fuzzer gets a fair share of them (about two thirds of a core, so
-# fewer inputs than alone: README "Robustness"). Its log is printed when it ends.
-run_all() {
-  run_asan
+# tsan and fuzz together (the default, and CI): libFuzzer is one process, so its FUZZ_SECONDS
+# of wall time run beside the tsan build and programs instead of after them: the variants
+# finish ~40 s sooner on 2 cores, and the fuzzer gets a fair share of them (about two thirds
+# of a core, so fewer inputs than alone: README "Robustness"). Its log is printed when it ends.
+run_tsan_beside_fuzz() {
   local log=$root/build-asan/fuzz.log
+  mkdir -p "$root/build-asan"
   bash "${BASH_SOURCE[0]}" fuzz > "$log" 2>&1 &
   local fuzz=$!
   local status=0
@@ -115,16 +115,19 @@ run_all() {
   return "$status"
 }
 
-if ((${#variants[@]} == 3)) && [ "${variants[*]}" = "asan tsan fuzz" ]; then
-  run_all
-  exit
-fi
-
+want() { [[ " ${variants[*]} " == *" $1 "* ]]; }
 for v in "${variants[@]}"; do
   case "$v" in
-    asan) run_asan ;;
-    tsan) run_tsan ;;
-    fuzz) run_fuzz ;;
+    asan|tsan|fuzz) ;;
     *) echo "usage: scripts/ci-variants.sh [asan] [tsan] [fuzz]" >&2; exit 2 ;;
   esac
 done
+# Always in this order, whatever the order of the arguments.
+if want asan; then run_asan; fi
+if want tsan && want fuzz; then
+  run_tsan_beside_fuzz
+elif want tsan; then
+  run_tsan
+elif want fuzz; then
+  run_fuzz
+fi
