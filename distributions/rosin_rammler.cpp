@@ -75,13 +75,15 @@ double mass_quantile(const RosinRammler& rr, double u) {
 void mass_quantiles(const RosinRammler& rr, std::span<const double> u, std::span<double> d) {
   assert(u.size() == d.size());
   // In blocks of fixed size on the stack (aligned packets, no heap), the tail one by one.
-  // ln(1 - u) by Kahan's log1p: with w = 1 - u rounded, ln(1 - u) = ln(w) (-u) / (w - 1);
-  // u >= 2^-53 keeps w < 1. Then d = dbar exp(ln(-ln(1 - u)) / n), as mass_quantile.
+  // ln(1 - u) by Kahan's log1p: with w = 1 - u rounded, ln(1 - u) = ln(w) (-u) / (w - 1),
+  // and ln(1 - u) = -u to double precision where w rounds to 1 (u < 2^-54: a stratified
+  // u = (k + U)/n of the first stratum goes down to 2^-53/n). Then
+  // d = dbar exp(ln(-ln(1 - u)) / n), as mass_quantile.
   constexpr std::size_t kBlock = 16;
   using Block = Eigen::Array<double, kBlock, 1>;
   const auto quantiles = [&rr](const Block& x) -> Block {
     const Block w = 1.0 - x;
-    const Block minus_log1m = (-w.log()) * x / (1.0 - w);
+    const Block minus_log1m = (w == 1.0).select(x, (-w.log()) * x / (1.0 - w));
     return rr.mean_diameter * (minus_log1m.log() / rr.spread).exp();
   };
   std::size_t i = 0;

@@ -60,7 +60,11 @@ TEST_CASE("RR batch quantiles agree with the scalar quantile to a few ulp", "[rr
   // mass_quantiles (Eigen packet log/exp, Kahan's log1p) against mass_quantile (glibc), an
   // independent evaluation of the same formula. Both are within a few ulp of the exact value
   // in ln(-ln(1-u))/n, so d agrees to ~(8 + |ln(-ln(1-u))| / n) eps relative; allowed 8x that.
-  std::vector<double> u{0x1p-53,     1e-12,        1e-6, 0.5, 1.0 - std::exp(-1.0),
+  // 2^-59 and 2^-85: the first stratum's smallest u = (0 + 2^-53)/N for N = 64 and for any
+  // N < 2^32, where 1 - u rounds to 1 (Kahan's quotient alone gave 0/0 = NaN there); 2^-54
+  // is the rounding boundary.
+  std::vector<double> u{0x1p-59,     0x1p-85,      0x1p-54, 0x1p-53,
+                        1e-12,       1e-6,         0.5,     1.0 - std::exp(-1.0),
                         1.0 - 1e-10, 1.0 - 0x1p-53};
   for (int k = 0; k < 997; ++k) u.push_back((k + 0.37) / 997.0);
   for (double spread : {0.7, 1.52, 3.0, 10.0}) {
