@@ -70,8 +70,10 @@ add_subdirectory(models)
 add_subdirectory(engine)
 
 # Precompiled headers: the heavy third-party headers (Boost.Math/Odeint, Eigen, toml++,
-# CLI11, nlohmann-json, fmt, Catch2) once per target instead of once per file. Cuts the build
-# time of every configuration (CI builds three); no effect on the code.
+# nlohmann-json, fmt, Catch2) once per target instead of once per file. Cuts the build
+# time of every configuration (CI builds three); no effect on the code. servolife_cli has
+# none: its two unity batches compile as fast without one (GCC 19.6 s either way), and GCC
+# took 27.5 s to build a CLI PCH.
 option(SERVOLIFE_PCH "Precompile the heavy third-party headers" ON)
 set(SERVOLIFE_PCH_DISTRIBUTIONS <algorithm> <array> <cmath> <limits> <map> <optional> <string>
     <vector> <variant> <boost/math/distributions/normal.hpp>
@@ -80,12 +82,10 @@ set(SERVOLIFE_PCH_MODELS ${SERVOLIFE_PCH_DISTRIBUTIONS} <boost/math/quadrature/g
     <boost/numeric/odeint.hpp> <Eigen/Dense>)
 set(SERVOLIFE_PCH_ENGINE ${SERVOLIFE_PCH_MODELS} <fmt/format.h> <nlohmann/json.hpp>
     <toml++/toml.h> <tbb/parallel_pipeline.h>)
-set(SERVOLIFE_PCH_CLI ${SERVOLIFE_PCH_ENGINE} <CLI/CLI.hpp>)
 if(SERVOLIFE_PCH)
   target_precompile_headers(servolife_distributions PRIVATE ${SERVOLIFE_PCH_DISTRIBUTIONS})
   target_precompile_headers(servolife_models PRIVATE ${SERVOLIFE_PCH_MODELS})
   target_precompile_headers(servolife_engine PRIVATE ${SERVOLIFE_PCH_ENGINE})
-  target_precompile_headers(servolife_cli PRIVATE ${SERVOLIFE_PCH_CLI})
 endif()
 
 if(SERVOLIFE_BUILD_TESTS)

@@ -4,8 +4,18 @@ include(Catch)
 
 add_library(servolife_catch_main STATIC catch_main.cpp)
 target_link_libraries(servolife_catch_main PUBLIC Catch2::Catch2)
-# Catch's runner is not worth -O3's compile time (it is compiled once per build).
-set_source_files_properties(catch_main.cpp PROPERTIES COMPILE_OPTIONS -O1)
+# Catch's runner is compiled at -O0 and, in the sanitizer builds, without instrumentation:
+# it is third-party code, runs once per test program, and compiling it with ASan+UBSan at
+# -O1 took 33 s, more than any other file (5 s like this; GCC 11.5 s at -O1, 8.9 s at -O0).
+set(catch_main_options -O0)
+if(SERVOLIFE_SANITIZE)
+  list(APPEND catch_main_options -fno-sanitize=all)
+endif()
+set_source_files_properties(catch_main.cpp PROPERTIES COMPILE_OPTIONS "${catch_main_options}")
+
+# Helpers compiled once for all test programs (tests/regex_support.hpp says why).
+add_library(servolife_test_support STATIC regex_support.cpp)
+target_link_libraries(servolife_test_support PRIVATE servolife_warnings)
 
 set(SERVOLIFE_LONG_TESTS test_resource_bounds)
 
@@ -29,7 +39,8 @@ foreach(src IN LISTS TEST_SOURCES)
     message(FATAL_ERROR "${src}: a TEST_CASE name starts with '-' (Catch takes it as an option)")
   endif()
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE servolife_engine servolife_catch_main servolife_warnings)
+  target_link_libraries(${name} PRIVATE servolife_engine servolife_catch_main
+                        servolife_test_support servolife_warnings)
   target_compile_definitions(${name} PRIVATE
     SERVOLIFE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SERVOLIFE_BINARY="$<TARGET_FILE:servolife>"

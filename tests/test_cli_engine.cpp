@@ -3,13 +3,13 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <string>
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
+#include "regex_support.hpp"
 
 using nlohmann::json;
 using namespace servolife::test;
@@ -70,7 +70,7 @@ TEST_CASE("run --json: the documented summary schema", "[cli]") {
   // When the run finished, ISO 8601 UTC to the second, and this year (the clock of the
   // machine that ran the test, read after the run).
   const std::string finished = j["timing"]["finished_utc"].get<std::string>();
-  CHECK(std::regex_match(finished, std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)")));
+  CHECK(regex_full_match(finished, R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)"));
   const std::time_t now = std::time(nullptr);
   std::tm tm{};
   gmtime_r(&now, &tm);

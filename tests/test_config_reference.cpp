@@ -31,7 +31,8 @@ using servolife::test::run;
 using servolife::test::temp_path;
 
 const std::string kConfigs = SERVOLIFE_SOURCE_DIR "/configs/baseline.toml " SERVOLIFE_SOURCE_DIR
-    "/configs/uq-baseline.toml " SERVOLIFE_SOURCE_DIR "/configs/paper-table3.toml";
+                                                  "/configs/uq-baseline.toml " SERVOLIFE_SOURCE_DIR
+                                                  "/configs/paper-table3.toml";
 
 json config_keys_json(const std::string& configs) {
   const Result r = run("config-keys --json " + configs);

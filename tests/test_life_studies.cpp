@@ -3,7 +3,6 @@
 // elasticities, requirement inversion checked against an independent scan.
 #include <algorithm>
 #include <cmath>
-#include <regex>
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -13,6 +12,7 @@
 #include "engine/input_error.hpp"
 #include "engine/requirement.hpp"
 #include "engine/sweep.hpp"
+#include "regex_support.hpp"
 
 using namespace servolife;
 using servolife::test::baseline_text;
@@ -32,8 +32,8 @@ Config one_class_config(int code) {
   std::string text = baseline_text();
   text = test::replace(text, "kind = \"progressive\"",
                        "kind = \"list\"\nclasses = [" + std::to_string(code) + "]");
-  text = std::regex_replace(text, std::regex("\nstart_class = 2[^\n]*"), "");
-  text = std::regex_replace(text, std::regex("\nmax_class = 8[^\n]*"), "");
+  text = test::regex_replace_all(text, "\nstart_class = 2[^\n]*", "");
+  text = test::regex_replace_all(text, "\nmax_class = 8[^\n]*", "");
   return load_config_string(text, "one-class.toml");
 }
 

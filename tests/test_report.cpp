@@ -6,7 +6,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <set>
 
 #include <fmt/format.h>
@@ -15,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
+#include "regex_support.hpp"
 #include "test_report_xml.hpp"
 
 using namespace servolife::test;
@@ -63,15 +63,14 @@ void check_svg(const std::string& svg) {
       }
     }
   }
-  const std::regex point(R"([ML](-?[0-9.]+) (-?[0-9.]+))");
+  const std::string point = R"([ML](-?[0-9.]+) (-?[0-9.]+))";
   const XmlElement* plotted = nullptr;
   REQUIRE_NOTHROW(plotted = &data_group(*root));
   for (const XmlElement* p : plotted->all("path")) {
     const std::string& d = p->attributes.at("d");
     CHECK(d.find("nan") == std::string::npos);
     CHECK(d.find("inf") == std::string::npos);
-    if (std::distance(std::sregex_iterator(d.begin(), d.end(), point), std::sregex_iterator()) >= 2)
-      ++data;
+    if (regex_find_all(d, point).size() >= 2) ++data;
   }
   for (const XmlElement* r : plotted->all("rect")) {
     data += std::stod(r->attributes.at("height")) > 0 && std::stod(r->attributes.at("width")) > 0;
@@ -97,10 +96,9 @@ std::vector<std::string> md_row(const std::string& md, const std::string& label)
 
 // "[a, b]" -> {a, b}
 std::pair<double, double> interval_of(const std::string& cell) {
-  const std::regex re(R"(\[(-?[0-9.]+), (-?[0-9.]+)\])");
-  std::smatch m;
-  REQUIRE(std::regex_match(cell, m, re));
-  return {std::stod(m[1]), std::stod(m[2])};
+  const auto m = regex_match_groups(cell, R"(\[(-?[0-9.]+), (-?[0-9.]+)\])");
+  REQUIRE(m);
+  return {std::stod((*m)[1]), std::stod((*m)[2])};
 }
 
 }  // namespace
@@ -130,17 +128,14 @@ TEST_CASE("run --report writes a self-contained report.html with data in every p
   for (const auto& svg : svgs) check_svg(svg);
   // Clip-path ids are unique within the document.
   std::set<std::string> ids;
-  const std::regex id_re("clipPath id=\"([^\"]+)\"");
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), id_re);
-       it != std::sregex_iterator(); ++it) {
-    CHECK(ids.insert((*it)[1]).second);
+  for (const auto& m : regex_find_all(html, "clipPath id=\"([^\"]+)\"")) {
+    CHECK(ids.insert(m[1]).second);
   }
   // Every axis carries a unit: each chart's axis labels have a bracketed unit.
   for (const auto& svg : svgs) {
     const auto root = parse_xml(svg);
     int labelled = 0;
-    for (const XmlElement* t : root->all("text"))
-      labelled += std::regex_search(t->text, std::regex(R"(\[.+\])"));
+    for (const XmlElement* t : root->all("text")) labelled += regex_contains(t->text, R"(\[.+\])");
     CHECK(labelled >= 1);
   }
   // The metadata the issue asks for.
@@ -333,10 +328,8 @@ TEST_CASE("life_fits, kaplan_meier and life_histogram are rendered when present"
   REQUIRE(curve);
   std::vector<std::pair<double, double>> pts;
   const std::string& dpath = curve->attributes.at("d");
-  const std::regex point(R"([ML](-?[0-9.]+) (-?[0-9.]+))");
-  for (auto it = std::sregex_iterator(dpath.begin(), dpath.end(), point);
-       it != std::sregex_iterator(); ++it) {
-    pts.push_back({std::stod((*it)[1]), std::stod((*it)[2])});
+  for (const auto& m : regex_find_all(dpath, R"([ML](-?[0-9.]+) (-?[0-9.]+))")) {
+    pts.push_back({std::stod(m[1]), std::stod(m[2])});
   }
   REQUIRE(pts.size() > 100);
   int compared = 0;
@@ -411,8 +404,8 @@ TEST_CASE("optional fields of the wrong type are skipped, never a crash or a NaN
   const std::string html = read_file(d / "report.html");
   for (const auto& svg : svg_fragments(html)) {
     REQUIRE_NOTHROW(parse_xml(svg));
-    CHECK_FALSE(std::regex_search(
-        svg, std::regex(R"( (x|y|x1|x2|y1|y2|cx|cy|r|width|height|d)="[^"]*(nan|inf))")));
+    CHECK_FALSE(
+        regex_contains(svg, R"( (x|y|x1|x2|y1|y2|cx|cy|r|width|height|d)="[^"]*(nan|inf))"));
   }
   CHECK(html.find("Weibull not fitted") != std::string::npos);
   fs::remove_all(d);

@@ -5,13 +5,13 @@
 // sobol.json's indices, and report.md carrying the studies' numbers.
 #include <cmath>
 #include <filesystem>
-#include <regex>
 
 #include <fmt/format.h>
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
+#include "regex_support.hpp"
 #include "test_report_xml.hpp"
 
 using namespace servolife::test;
@@ -87,12 +87,11 @@ void check_svg(const XmlElement& root) {
   }
   const XmlElement& data = data_group(root);
   int plotted = static_cast<int>(data.all("circle").size());
-  const std::regex point(R"([ML](-?[0-9.]+) (-?[0-9.]+))");
+  const std::string point = R"([ML](-?[0-9.]+) (-?[0-9.]+))";
   for (const XmlElement* p : data.all("path")) {
     const std::string& d = p->attributes.at("d");
     CHECK(d.find("nan") == std::string::npos);
-    plotted +=
-        std::distance(std::sregex_iterator(d.begin(), d.end(), point), std::sregex_iterator()) >= 2;
+    plotted += regex_find_all(d, point).size() >= 2;
   }
   for (const XmlElement* r : data.all("rect")) plotted += std::stod(r->attributes.at("width")) > 0;
   CHECK(plotted > 0);

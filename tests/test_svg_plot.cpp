@@ -3,19 +3,20 @@
 // Expected values are worked by hand from the definitions (Heckbert's nice numbers, linear and
 // logarithmic maps); pixel comparisons allow 0.01 px for the two-decimal coordinates.
 #include <cmath>
-#include <regex>
 #include <string>
 #include <vector>
 
 #include <catch2/catch.hpp>
 
 #include "engine/svg_plot.hpp"
+#include "regex_support.hpp"
 #include "test_report_xml.hpp"
 
 using namespace servolife;
 using namespace servolife::svg;
 using servolife::test::data_group;
 using servolife::test::parse_xml;
+using servolife::test::regex_find_all;
 using servolife::test::XmlElement;
 
 namespace {
@@ -23,11 +24,10 @@ namespace {
 // The numbers of an SVG path's d attribute, as (x, y) pairs, and the number of M commands.
 std::vector<std::pair<double, double>> path_points(const std::string& d, int* moves = nullptr) {
   std::vector<std::pair<double, double>> pts;
-  const std::regex re(R"(([ML])(-?[0-9.]+) (-?[0-9.]+))");
   int m = 0;
-  for (auto it = std::sregex_iterator(d.begin(), d.end(), re); it != std::sregex_iterator(); ++it) {
-    m += (*it)[1] == "M";
-    pts.push_back({std::stod((*it)[2]), std::stod((*it)[3])});
+  for (const auto& g : regex_find_all(d, R"(([ML])(-?[0-9.]+) (-?[0-9.]+))")) {
+    m += g[1] == "M";
+    pts.push_back({std::stod(g[2]), std::stod(g[3])});
   }
   if (moves) *moves = m;
   return pts;
