@@ -48,7 +48,9 @@ std::array<double, 4> clamping_moments(const ClampingParams& p, const ModifiedLo
   const bool grid = p.diameter_sum == DiameterSum::grid;
   std::array<double, 4> s{};
   for (std::uint32_t k = 0; k < n; ++k) {
-    double d = quantile(dist, (k + uniform_open(rng)) / n);
+    // Grid: stratum k's own substream; continuous: one stream (random_streams.hpp).
+    const double jitter = grid ? clamping_stratum_jitter(seed, index, k) : uniform_open(rng);
+    double d = quantile(dist, (k + jitter) / n);
     if (grid) {
       const auto bin = static_cast<std::size_t>(std::floor((d - dist.d_ref) / p.diameter_step));
       d = dist.d_ref + static_cast<double>(bin) * p.diameter_step;

@@ -314,20 +314,43 @@ double LifeEvaluator::sample_erosion(std::uint64_t seed, std::uint64_t index, Wo
 // Moments of Eqs. 40-43 over entering particles, theta uniform on (0, pi): d stratified in the
 // modified lognormal, binned to the counting grid when the config sums on it (as Eq. 47
 // does), and the theta integrals of each diameter by Gauss-Legendre (models/clamping.hpp),
-// memoised per grid bin within the sample.
+// memoised per grid bin within the sample. Stratum k's jitter: on the grid, its own
+// substream (clamping_stratum_jitter), so that a stratum lying inside one bin draws nothing;
+// in the continuous sum, where every stratum needs its quantile, the strata's jitters in
+// sequence from one stream.
 void LifeEvaluator::sample_clamping(std::uint64_t seed, std::uint64_t index, Workspace& w) const {
   const ClampingParams& p = w.model.degradation.clamping;
   const ModifiedLognormal& dist = w.model.degradation.clamping_particles;
   const std::uint32_t n = settings_.clamping_particles;
-  const bool grid = p.diameter_sum == DiameterSum::grid;
-  SampleRng rng = make_rng(seed, index, Stream::clamping_particles);
   std::array<double, 4> s{};
-  const ClampingGrid* shared = shared_grid_.get();  // every bin's moments known
-  ClampingGrid& local = w.grid;
-  const ClampingGrid* g =
-      shared ? shared : (grid && make_clamping_grid(p, dist, local) ? &local : nullptr);
+  if (p.diameter_sum == DiameterSum::grid) {
+    const ClampingGrid* shared = shared_grid_.get();  // every bin's moments known
+    ClampingGrid& local = w.grid;
+    if (shared || make_clamping_grid(p, dist, local)) {
+      s = grid_moment_sum(shared ? *shared : local, shared == nullptr, seed, index, w);
+    } else {
+      s = direct_moment_sum(seed, index, w);
+    }
+  } else {
+    s = direct_moment_sum(seed, index, w);
+  }
+  for (double& v : s) v /= n * std::numbers::pi;
+  w.moments = s;
+}
+
+// The grid sum by its bin edges (ClampingGrid). Particle k's u = (k + U)/n lies in its stratum
+// [k/n, (k+1)/n], so the bin only moves up with k, the first stratum past the last edge ends
+// the sum, and a stratum inside one bin (by the guard) needs no uniform. (The stratum bounds
+// k·(1/n) are within 1e-16 of k/n, far inside the guard.)
+std::array<double, 4> LifeEvaluator::grid_moment_sum(const ClampingGrid& g, bool memoise,
+                                                     std::uint64_t seed, std::uint64_t index,
+                                                     Workspace& w) const {
+  const ClampingParams& p = w.model.degradation.clamping;
+  const ModifiedLognormal& dist = w.model.degradation.clamping_particles;
+  const std::uint32_t n = settings_.clamping_particles;
   const auto bin_moments = [&](std::size_t bin) -> const std::array<double, 4>& {
-    if (shared) return shared->moments[bin];
+    if (!memoise) return g.moments[bin];
+    ClampingGrid& local = w.grid;
     if (!local.known[bin]) {
       local.moments[bin] =
           angular_moments(p, dist.d_ref + static_cast<double>(bin) * p.diameter_step);
@@ -335,58 +358,63 @@ void LifeEvaluator::sample_clamping(std::uint64_t seed, std::uint64_t index, Wor
     }
     return local.moments[bin];
   };
-  if (g) {
-    // Edge path (ClampingGrid). Particle k's u = (k + U)/n lies in its stratum [k/n, (k+1)/n],
-    // so the bin only moves up with k, the first stratum past the last edge ends the sum, and
-    // a stratum inside one bin (by the guard) needs its uniform only to keep the stream's
-    // position. (The stratum bounds k·(1/n) are within 1e-16 of k/n, far inside the guard.)
-    const double inv_n = 1.0 / n;
-    std::size_t j = 0;
-    const auto past = [&](double x) {
-      while (j < g->bins && x > g->upper_u[j] + kEdgeGuard) ++j;
-      return j == g->bins;  // this and every later particle: d >= d_max
-    };
-    for (std::uint32_t k = 0; k < n; ++k) {
-      if (past(k * inv_n)) break;
-      std::size_t bin = j;
-      if ((k + 1) * inv_n < g->upper_u[j] - kEdgeGuard) {
-        rng.discard(2);  // the two words of uniform_open
-      } else {
-        const double u = (k + uniform_open(rng)) / n;
-        if (past(u)) break;
-        bin = j;
-        if (u >= g->upper_u[j] - kEdgeGuard) {
-          const double d = quantile(dist, u);
-          bin = static_cast<std::size_t>(std::floor((d - dist.d_ref) / p.diameter_step));
-          if (bin >= g->bins) continue;
-        }
-      }
-      const std::array<double, 4>& m = bin_moments(bin);
-      for (int i = 0; i < 4; ++i) s[i] += m[i];
-    }
-  } else {
-    const double d_max = sensitive_diameter_max(p);
-    for (auto& b : w.bins) b.known = false;
-    for (std::uint32_t k = 0; k < n; ++k) {
-      double d = quantile(dist, (k + uniform_open(rng)) / n);
-      std::size_t bin = 0;
-      if (grid) {
+  const double inv_n = 1.0 / n;
+  std::size_t j = 0;
+  const auto past = [&](double x) {
+    while (j < g.bins && x > g.upper_u[j] + kEdgeGuard) ++j;
+    return j == g.bins;  // this and every later particle: d >= d_max
+  };
+  std::array<double, 4> s{};
+  for (std::uint32_t k = 0; k < n; ++k) {
+    if (past(k * inv_n)) break;
+    std::size_t bin = j;
+    if (!((k + 1) * inv_n < g.upper_u[j] - kEdgeGuard)) {
+      const double u = (k + clamping_stratum_jitter(seed, index, k)) / n;
+      if (past(u)) break;
+      bin = j;
+      if (u >= g.upper_u[j] - kEdgeGuard) {
+        const double d = quantile(dist, u);
         bin = static_cast<std::size_t>(std::floor((d - dist.d_ref) / p.diameter_step));
-        d = dist.d_ref + static_cast<double>(bin) * p.diameter_step;
+        if (bin >= g.bins) continue;
       }
-      if (d >= d_max) continue;  // larger particles never enter the clearance (Fd = 0)
-      std::array<double, 4> m;
-      if (grid && bin < w.bins.size()) {
-        if (!w.bins[bin].known) w.bins[bin] = {true, angular_moments(p, d)};
-        m = w.bins[bin].moments;
-      } else {
-        m = angular_moments(p, d);
-      }
-      for (int i = 0; i < 4; ++i) s[i] += m[i];
     }
+    const std::array<double, 4>& m = bin_moments(bin);
+    for (int i = 0; i < 4; ++i) s[i] += m[i];
   }
-  for (double& v : s) v /= n * std::numbers::pi;
-  w.moments = s;
+  return s;
+}
+
+// Every stratum's quantile: the continuous sum, and a grid with more bins than ClampingGrid
+// holds (memoised in w.bins as far as it reaches).
+std::array<double, 4> LifeEvaluator::direct_moment_sum(std::uint64_t seed, std::uint64_t index,
+                                                       Workspace& w) const {
+  const ClampingParams& p = w.model.degradation.clamping;
+  const ModifiedLognormal& dist = w.model.degradation.clamping_particles;
+  const std::uint32_t n = settings_.clamping_particles;
+  const bool grid = p.diameter_sum == DiameterSum::grid;
+  const double d_max = sensitive_diameter_max(p);
+  SampleRng rng = make_rng(seed, index, Stream::clamping_particles);
+  for (auto& b : w.bins) b.known = false;
+  std::array<double, 4> s{};
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const double jitter = grid ? clamping_stratum_jitter(seed, index, k) : uniform_open(rng);
+    double d = quantile(dist, (k + jitter) / n);
+    std::size_t bin = 0;
+    if (grid) {
+      bin = static_cast<std::size_t>(std::floor((d - dist.d_ref) / p.diameter_step));
+      d = dist.d_ref + static_cast<double>(bin) * p.diameter_step;
+    }
+    if (d >= d_max) continue;  // larger particles never enter the clearance (Fd = 0)
+    std::array<double, 4> m;
+    if (grid && bin < w.bins.size()) {
+      if (!w.bins[bin].known) w.bins[bin] = {true, angular_moments(p, d)};
+      m = w.bins[bin].moments;
+    } else {
+      m = angular_moments(p, d);
+    }
+    for (int i = 0; i < 4; ++i) s[i] += m[i];
+  }
+  return s;
 }
 
 namespace {

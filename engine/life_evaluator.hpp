@@ -134,6 +134,10 @@ class LifeEvaluator final : public BatchEvaluator {
   void apply_inputs(const double* u, Workspace& w, SampleTrace* trace) const;
   double sample_erosion(std::uint64_t seed, std::uint64_t index, Workspace& w) const;
   void sample_clamping(std::uint64_t seed, std::uint64_t index, Workspace& w) const;
+  std::array<double, 4> grid_moment_sum(const ClampingGrid& g, bool memoise, std::uint64_t seed,
+                                        std::uint64_t index, Workspace& w) const;
+  std::array<double, 4> direct_moment_sum(std::uint64_t seed, std::uint64_t index,
+                                          Workspace& w) const;
   const SampleClassState& class_state(int class_code, Workspace& w, bool exact_tail) const;
   double first_sticking_flight(int class_code, Workspace& w, double u) const;
 

@@ -73,4 +73,14 @@ inline double uniform_open(SampleRng& rng) {
   return word_to_open01((hi << 32) | lo);
 }
 
+// The jitter U_k of clamping stratum k, u_k = (k + U_k)/N, of a grid sum: from its own
+// substream k + 1 of the clamping stream, so that the strata lying inside one grid bin, which
+// need no uniform, draw nothing (a sample draws ~10 of its ~250). The continuous sum, where
+// every stratum needs one, draws them in sequence from substream 0.
+inline double clamping_stratum_jitter(std::uint64_t seed, std::uint64_t sample_index,
+                                      std::uint32_t k) {
+  SampleRng rng = make_rng(seed, sample_index, Stream::clamping_particles, k + 1);
+  return uniform_open(rng);
+}
+
 }  // namespace servolife

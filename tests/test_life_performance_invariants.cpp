@@ -121,7 +121,9 @@ DirectSample direct_sample(const Config& c, const PreparedRun& run, std::uint64_
     SampleRng rng = make_rng(seed, index, Stream::clamping_particles);
     std::map<double, std::array<double, 4>> at;  // angular moments per grid diameter
     for (std::uint32_t k = 0; k < n; ++k) {
-      double d = quantile(dist, (k + uniform_open(rng)) / n);
+      // Grid: stratum k's own substream; continuous: one stream (random_streams.hpp).
+      const double jitter = grid ? clamping_stratum_jitter(seed, index, k) : uniform_open(rng);
+      double d = quantile(dist, (k + jitter) / n);
       if (grid) {
         const auto bin = static_cast<std::size_t>(std::floor((d - dist.d_ref) / p.diameter_step));
         d = dist.d_ref + static_cast<double>(bin) * p.diameter_step;
