@@ -34,31 +34,39 @@ bool any_input_in(const std::vector<UncertainInput>& inputs, InputGroup g) {
 double erosion_per_mass_flow(const ErosionParams& e, const ErosionKernel& kernel, double scale,
                              std::uint64_t seed, std::uint64_t index, std::uint32_t n) {
   SampleRng rng = make_rng(seed, index, Stream::erosion_particles);
-  std::vector<double> d(n);
-  for (std::uint32_t k = 0; k < n; ++k) d[k] = (k + uniform_open(rng)) / n;
-  mass_quantiles(e.size, d, d);  // the library's batch quantile, as the engine
-  return scale * erosion_rate(kernel, d, 1.0);
+  std::vector<double> log_d(n);
+  for (std::uint32_t k = 0; k < n; ++k) log_d[k] = (k + uniform_open(rng)) / n;
+  mass_log_quantiles(e.size, log_d, log_d);  // the library's batch ln-quantile, as the engine
+  return scale * erosion_rate_at_log_sizes(kernel, log_d, 1.0);
 }
 
-// E[P], E[F P], E[F² P], E[F³ P] (Eqs. 40-43) over N stratified clamping particles, each
-// binned to the counting grid when the config sums on it (Eq. 47).
+// E[P], E[F P], E[F² P], E[F³ P] (Eqs. 40-43) over N stratified clamping particles; on the
+// counting grid (Eq. 47) each particle counts in its bin, and the sum is the count per bin
+// times the bin's moments (GridMomentRuns).
 std::array<double, 4> clamping_moments(const ClampingParams& p, const ModifiedLognormal& dist,
                                        std::uint64_t seed, std::uint64_t index, std::uint32_t n) {
   SampleRng rng = make_rng(seed, index, Stream::clamping_particles);
   const bool grid = p.diameter_sum == DiameterSum::grid;
+  const auto bin_moments = [&](std::size_t bin) {
+    return angular_moments(p, dist.d_ref + static_cast<double>(bin) * p.diameter_step);
+  };
+  GridMomentRuns runs;
   std::array<double, 4> s{};
   for (std::uint32_t k = 0; k < n; ++k) {
     // Grid: stratum k's own substream; continuous: one stream (random_streams.hpp).
     const double jitter = grid ? clamping_stratum_jitter(seed, index, k) : uniform_open(rng);
-    double d = quantile(dist, (k + jitter) / n);
+    const double d = quantile(dist, (k + jitter) / n);
     if (grid) {
       const auto bin = static_cast<std::size_t>(std::floor((d - dist.d_ref) / p.diameter_step));
-      d = dist.d_ref + static_cast<double>(bin) * p.diameter_step;
+      if (dist.d_ref + static_cast<double>(bin) * p.diameter_step >= sensitive_diameter_max(p))
+        continue;  // never enters the clearance
+      runs.add(bin, 1.0, bin_moments);
+    } else if (d < sensitive_diameter_max(p)) {
+      const std::array<double, 4> m = angular_moments(p, d);
+      for (int i = 0; i < 4; ++i) s[i] += m[i];
     }
-    if (d >= sensitive_diameter_max(p)) continue;  // never enters the clearance
-    const std::array<double, 4> m = angular_moments(p, d);
-    for (int i = 0; i < 4; ++i) s[i] += m[i];
   }
+  if (grid) s = runs.finish(bin_moments);
   for (double& v : s) v /= n * std::numbers::pi;
   return s;
 }

@@ -72,30 +72,50 @@ double mass_quantile(const RosinRammler& rr, double u) {
   return rr.mean_diameter * std::exp(std::log(-std::log1p(-u)) / rr.spread);
 }
 
-void mass_quantiles(const RosinRammler& rr, std::span<const double> u, std::span<double> d) {
-  assert(u.size() == d.size());
-  // In blocks of fixed size on the stack (aligned packets, no heap), the tail one by one.
-  // ln(1 - u) by Kahan's log1p: with w = 1 - u rounded, ln(1 - u) = ln(w) (-u) / (w - 1),
-  // and ln(1 - u) = -u to double precision where w rounds to 1 (u < 2^-54: a stratified
-  // u = (k + U)/n of the first stratum goes down to 2^-53/n). Then
-  // d = dbar exp(ln(-ln(1 - u)) / n), as mass_quantile.
-  constexpr std::size_t kBlock = 16;
-  using Block = Eigen::Array<double, kBlock, 1>;
-  const auto quantiles = [&rr](const Block& x) -> Block {
+namespace {
+
+// f(-ln(1 - u)) of every u into out, in blocks of fixed size on the stack (aligned packets,
+// no heap), the tail in one padded block. ln(1 - u) by Kahan's log1p: with w = 1 - u rounded,
+// ln(1 - u) = ln(w) (-u) / (w - 1), and ln(1 - u) = -u to double precision where w rounds to 1
+// (u < 2^-54: a stratified u = (k + U)/n of the first stratum goes down to 2^-53/n).
+constexpr std::size_t kBlock = 16;
+using Block = Eigen::Array<double, kBlock, 1>;
+
+template <class F>
+void map_minus_log1m(std::span<const double> u, std::span<double> out, F f) {
+  assert(u.size() == out.size());
+  const auto apply = [&f](const Block& x) -> Block {
     const Block w = 1.0 - x;
-    const Block minus_log1m = (w == 1.0).select(x, (-w.log()) * x / (1.0 - w));
-    return rr.mean_diameter * (minus_log1m.log() / rr.spread).exp();
+    return f((w == 1.0).select(x, (-w.log()) * x / (1.0 - w)));
   };
   std::size_t i = 0;
   for (; i + kBlock <= u.size(); i += kBlock) {
-    Eigen::Map<Block>(d.data() + i) = quantiles(Eigen::Map<const Block>(u.data() + i));
+    Eigen::Map<Block>(out.data() + i) = apply(Eigen::Map<const Block>(u.data() + i));
   }
   if (i < u.size()) {
     Block x = Block::Constant(0.5);
     for (std::size_t k = i; k < u.size(); ++k) x[static_cast<Eigen::Index>(k - i)] = u[k];
-    const Block y = quantiles(x);
-    for (std::size_t k = i; k < u.size(); ++k) d[k] = y[static_cast<Eigen::Index>(k - i)];
+    const Block y = apply(x);
+    for (std::size_t k = i; k < u.size(); ++k) out[k] = y[static_cast<Eigen::Index>(k - i)];
   }
+}
+
+}  // namespace
+
+void mass_quantiles(const RosinRammler& rr, std::span<const double> u, std::span<double> d) {
+  // d = dbar exp(ln(-ln(1 - u)) / n), as mass_quantile.
+  map_minus_log1m(u, d, [&rr](const Block& minus_log1m) -> Block {
+    return rr.mean_diameter * (minus_log1m.log() / rr.spread).exp();
+  });
+}
+
+void mass_log_quantiles(const RosinRammler& rr, std::span<const double> u,
+                        std::span<double> log_d) {
+  // ln d = ln dbar + ln(-ln(1 - u)) / n: mass_quantiles without its exp.
+  const double log_mean = std::log(rr.mean_diameter);
+  map_minus_log1m(u, log_d, [&rr, log_mean](const Block& minus_log1m) -> Block {
+    return log_mean + minus_log1m.log() / rr.spread;
+  });
 }
 
 double mass_density(const RosinRammler& rr, double d) {

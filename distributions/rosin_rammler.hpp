@@ -23,6 +23,10 @@ double mass_quantile(const RosinRammler& rr, double u);
 // be the same span.
 void mass_quantiles(const RosinRammler& rr, std::span<const double> u, std::span<double> d);
 
+// ln(mass_quantile(u)) of every u into log_d, vectorised the same way, without the exp:
+// ln d = ln dbar + ln(-ln(1 - u))/n. u and log_d may be the same span.
+void mass_log_quantiles(const RosinRammler& rr, std::span<const double> u, std::span<double> log_d);
+
 // Mass-weighted probability density [1/m].
 double mass_density(const RosinRammler& rr, double d);
 

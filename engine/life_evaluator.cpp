@@ -200,7 +200,7 @@ std::string sample_failure_message(const SampleError& e, std::string_view config
 
 struct LifeEvaluator::Workspace {
   SampleModel model;  // the nominal model with the current sample's inputs (apply_inputs)
-  std::vector<double> diameters;
+  std::vector<double> log_diameters;    // ln(d / 1 m) of the erosion particles
   std::optional<ErosionKernel> kernel;  // per-sample kernel when a kernel input is uncertain
   double erosion_unit_rate = 0.0;       // peak rate per kg/s of particle flow [1/m²]
   std::array<double, 4> moments{};      // E[P], E[F P], E[F² P], E[F³ P] (theta ~ U(0, pi))
@@ -298,9 +298,9 @@ double LifeEvaluator::sample_erosion(std::uint64_t seed, std::uint64_t index, Wo
   const ErosionParams& e = w.model.degradation.erosion;
   const std::uint32_t n = settings_.erosion_particles;
   SampleRng rng = make_rng(seed, index, Stream::erosion_particles);
-  w.diameters.resize(n);
-  for (std::uint32_t k = 0; k < n; ++k) w.diameters[k] = (k + uniform_open(rng)) / n;
-  mass_quantiles(e.size, w.diameters, w.diameters);  // vectorised over the n sizes
+  w.log_diameters.resize(n);
+  for (std::uint32_t k = 0; k < n; ++k) w.log_diameters[k] = (k + uniform_open(rng)) / n;
+  mass_log_quantiles(e.size, w.log_diameters, w.log_diameters);  // ln d, vectorised
   const ErosionKernel* kernel = &*shared_kernel_;
   double scale = kernel_C_ > 0.0 ? e.C / kernel_C_ : 0.0;
   if (erosion_kernel_uncertain_) {
@@ -308,7 +308,7 @@ double LifeEvaluator::sample_erosion(std::uint64_t seed, std::uint64_t index, Wo
     kernel = &*w.kernel;
     scale = 1.0;
   }
-  return scale * erosion_rate(*kernel, w.diameters, 1.0);
+  return scale * erosion_rate_at_log_sizes(*kernel, w.log_diameters, 1.0);
 }
 
 // Moments of Eqs. 40-43 over entering particles, theta uniform on (0, pi): d stratified in the
@@ -364,24 +364,33 @@ std::array<double, 4> LifeEvaluator::grid_moment_sum(const ClampingGrid& g, bool
     while (j < g.bins && x > g.upper_u[j] + kEdgeGuard) ++j;
     return j == g.bins;  // this and every later particle: d >= d_max
   };
-  std::array<double, 4> s{};
-  for (std::uint32_t k = 0; k < n; ++k) {
+  GridMomentRuns runs;
+  for (std::uint32_t k = 0; k < n;) {
     if (past(k * inv_n)) break;
-    std::size_t bin = j;
-    if (!((k + 1) * inv_n < g.upper_u[j] - kEdgeGuard)) {
-      const double u = (k + clamping_stratum_jitter(seed, index, k)) / n;
-      if (past(u)) break;
-      bin = j;
-      if (u >= g.upper_u[j] - kEdgeGuard) {
-        const double d = quantile(dist, u);
-        bin = static_cast<std::size_t>(std::floor((d - dist.d_ref) / p.diameter_step));
-        if (bin >= g.bins) continue;
-      }
+    const double inside = g.upper_u[j] - kEdgeGuard;
+    if ((k + 1) * inv_n < inside) {
+      // Strata k..e lie inside bin j: counted at once, e the last with (e + 1)/n < inside.
+      std::uint32_t e = k;
+      const double guess = std::floor(inside * n) - 1.0;
+      if (guess > k) e = guess < n - 1 ? static_cast<std::uint32_t>(guess) : n - 1;
+      while (e > k && !((e + 1) * inv_n < inside)) --e;
+      while (e + 1 < n && (e + 2) * inv_n < inside) ++e;
+      runs.add(j, static_cast<double>(e - k + 1), bin_moments);
+      k = e + 1;
+      continue;
     }
-    const std::array<double, 4>& m = bin_moments(bin);
-    for (int i = 0; i < 4; ++i) s[i] += m[i];
+    const double u = (k + clamping_stratum_jitter(seed, index, k)) / n;
+    ++k;
+    if (past(u)) break;
+    std::size_t bin = j;
+    if (u >= g.upper_u[j] - kEdgeGuard) {
+      const double d = quantile(dist, u);
+      bin = static_cast<std::size_t>(std::floor((d - dist.d_ref) / p.diameter_step));
+      if (bin >= g.bins) continue;
+    }
+    runs.add(bin, 1.0, bin_moments);
   }
-  return s;
+  return runs.finish(bin_moments);
 }
 
 // Every stratum's quantile: the continuous sum, and a grid with more bins than ClampingGrid
@@ -395,26 +404,27 @@ std::array<double, 4> LifeEvaluator::direct_moment_sum(std::uint64_t seed, std::
   const double d_max = sensitive_diameter_max(p);
   SampleRng rng = make_rng(seed, index, Stream::clamping_particles);
   for (auto& b : w.bins) b.known = false;
+  const auto bin_moments = [&](std::size_t bin) -> std::array<double, 4> {
+    const double d = dist.d_ref + static_cast<double>(bin) * p.diameter_step;
+    if (bin >= w.bins.size()) return angular_moments(p, d);
+    if (!w.bins[bin].known) w.bins[bin] = {true, angular_moments(p, d)};
+    return w.bins[bin].moments;
+  };
+  GridMomentRuns runs;
   std::array<double, 4> s{};
   for (std::uint32_t k = 0; k < n; ++k) {
     const double jitter = grid ? clamping_stratum_jitter(seed, index, k) : uniform_open(rng);
-    double d = quantile(dist, (k + jitter) / n);
-    std::size_t bin = 0;
+    const double d = quantile(dist, (k + jitter) / n);
     if (grid) {
-      bin = static_cast<std::size_t>(std::floor((d - dist.d_ref) / p.diameter_step));
-      d = dist.d_ref + static_cast<double>(bin) * p.diameter_step;
+      const auto bin = static_cast<std::size_t>(std::floor((d - dist.d_ref) / p.diameter_step));
+      if (dist.d_ref + static_cast<double>(bin) * p.diameter_step >= d_max) continue;
+      runs.add(bin, 1.0, bin_moments);
+    } else if (d < d_max) {  // larger particles never enter the clearance (Fd = 0)
+      const std::array<double, 4> m = angular_moments(p, d);
+      for (int i = 0; i < 4; ++i) s[i] += m[i];
     }
-    if (d >= d_max) continue;  // larger particles never enter the clearance (Fd = 0)
-    std::array<double, 4> m;
-    if (grid && bin < w.bins.size()) {
-      if (!w.bins[bin].known) w.bins[bin] = {true, angular_moments(p, d)};
-      m = w.bins[bin].moments;
-    } else {
-      m = angular_moments(p, d);
-    }
-    for (int i = 0; i < 4; ++i) s[i] += m[i];
   }
-  return s;
+  return grid ? runs.finish(bin_moments) : s;
 }
 
 namespace {

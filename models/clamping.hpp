@@ -22,6 +22,7 @@
 // targets cannot all hold. The baseline keeps Table 3 (it feeds the life model) and Fig. 21's
 // shape term(5)/term(3) (calibrating σ), and its Fig. 21 terms come out at 0.66 of the paper's.
 #include <array>
+#include <cstddef>
 #include <vector>
 
 #include "distributions/modified_lognormal.hpp"
@@ -73,6 +74,41 @@ double per_particle_force(const ClampingParams& p, double d);
 // on each zone (about 1 µs): the angular moments of one sampled particle diameter, whose
 // first two agree with trapping_integral and per_particle_force to ~1e-6.
 std::array<double, 4> angular_moments(const ClampingParams& p, double d);
+
+// Eq. 47's sum over the counting grid, Σ_bins (number of particles in the bin) × (the bin's
+// angular moments), accumulated run by run over particles in stratum order: consecutive
+// particles of one bin are counted and the run's count times the bin's moments is added when
+// the bin changes (moments(bin) is called once per run). The engine and the serial reference
+// both sum this way, so their sums are the same bits however the engine finds the counts.
+class GridMomentRuns {
+ public:
+  template <class Moments>
+  void add(std::size_t bin, double count, Moments&& moments) {
+    if (bin != bin_) {
+      flush(moments);
+      bin_ = bin;
+    }
+    count_ += count;
+  }
+  template <class Moments>
+  std::array<double, 4> finish(Moments&& moments) {
+    flush(moments);
+    return sum_;
+  }
+
+ private:
+  template <class Moments>
+  void flush(Moments& moments) {
+    if (count_ > 0.0) {
+      const std::array<double, 4>& m = moments(bin_);
+      for (int i = 0; i < 4; ++i) sum_[i] += count_ * m[i];
+    }
+    count_ = 0.0;
+  }
+  std::size_t bin_ = 0;
+  double count_ = 0.0;
+  std::array<double, 4> sum_{};
+};
 // ∫θ1..θ3 P dθ [rad] (closed form of Eq. 41's integral): the trapping probability of an entering
 // particle of diameter d is this over π.
 double trapping_integral(const ClampingParams& p, double d);

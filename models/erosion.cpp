@@ -16,8 +16,10 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegree = kPi / 180.0;
 
-// Diameter grid of the per-kernel w(d) table: from the cut-off d_c to kTableEnd. Larger
-// particles (P < 1e-10 for the paper's RR) fall back to the direct evaluation.
+// Grid of the per-kernel w(d) table, uniform in ln d: from the cut-off d_c to kTableEnd.
+// Larger particles (P < 1e-10 for the paper's RR) fall back to the direct evaluation. In ln d
+// so that a sampled size needs no exp (mass_log_quantiles), and the steep rise of w just
+// above d_c gets the finest steps (0.9 % of d everywhere for d_c = 5 µm).
 constexpr double kTableEnd = 400e-6;
 constexpr std::size_t kTablePoints = 512;
 
@@ -150,15 +152,20 @@ double erosion_weight_direct(const ErosionKernel& k, double d) {
   return sum / imp.spread;
 }
 
-double erosion_weight(const ErosionKernel& k, double d) {
-  const double x = (d - k.table_start) * k.table_inv_step;
+double erosion_weight_at_log(const ErosionKernel& k, double log_d) {
+  const double x = (log_d - k.table_start) * k.table_inv_step;
   if (!(x > 0.0)) return 0.0;  // below the cut-off (St <= 1/4): no impact
   // Beyond the table: the direct formula. Tested on the double, before the cast (a huge x,
   // e.g. from a tiny Rosin-Rammler spread, would make the conversion undefined: UBSan).
-  if (x >= static_cast<double>(k.table.size() - 1)) return erosion_weight_direct(k, d);
+  if (x >= static_cast<double>(k.table.size() - 1))
+    return erosion_weight_direct(k, std::exp(log_d));
   const auto i = static_cast<std::size_t>(x);
   const double t = x - static_cast<double>(i);
   return k.table[i] + t * (k.table[i + 1] - k.table[i]);
+}
+
+double erosion_weight(const ErosionKernel& k, double d) {
+  return d > 0.0 ? erosion_weight_at_log(k, std::log(d)) : 0.0;
 }
 
 ErosionKernel make_local_erosion_kernel(const ErosionParams& p, double offset, double xi) {
@@ -198,12 +205,13 @@ ErosionKernel make_local_erosion_kernel(const ErosionParams& p, double offset, d
       g, kLo, kHi, boost::math::tools::eps_tolerance<double>(40), iters);
   k.cutoff_diameter = 0.5 * (root.first + root.second);
 
-  k.table_start = k.cutoff_diameter;
-  k.table_step = (kTableEnd - k.table_start) / static_cast<double>(kTablePoints - 1);
+  k.table_start = std::log(k.cutoff_diameter);
+  k.table_step = (std::log(kTableEnd) - k.table_start) / static_cast<double>(kTablePoints - 1);
   k.table_inv_step = 1.0 / k.table_step;
   k.table.resize(kTablePoints);
   for (std::size_t i = 0; i < kTablePoints; ++i) {
-    k.table[i] = erosion_weight_direct(k, k.table_start + static_cast<double>(i) * k.table_step);
+    k.table[i] =
+        erosion_weight_direct(k, std::exp(k.table_start + static_cast<double>(i) * k.table_step));
   }
   return k;
 }
@@ -222,6 +230,14 @@ double erosion_rate(const ErosionKernel& k, std::span<const double> diameters, d
   double sum = 0.0;
   for (const double d : diameters) sum += erosion_weight(k, d);
   return k.rate_per_mass_flow * mass_flow * sum / static_cast<double>(diameters.size());
+}
+
+double erosion_rate_at_log_sizes(const ErosionKernel& k, std::span<const double> log_diameters,
+                                 double mass_flow) {
+  if (log_diameters.empty()) return 0.0;
+  double sum = 0.0;  // Eq. 29, as erosion_rate
+  for (const double x : log_diameters) sum += erosion_weight_at_log(k, x);
+  return k.rate_per_mass_flow * mass_flow * sum / static_cast<double>(log_diameters.size());
 }
 
 double erosion_rate_quadrature(const ErosionKernel& k, const RosinRammler& rr, double mass_flow) {

@@ -116,7 +116,7 @@ struct ErosionKernel {
   double rate_per_mass_flow;  // C*psi/A_jet: Re = this * mdot * mean w(d) [1/m^2 (kg/kg)/(m/s)^b]
   double cutoff_diameter;     // d_c: St(d_c) = 1/4; smaller particles do not hit [m]
 
-  // w(d) on d = table_start + k*table_step, k = 0..size-1
+  // w(d) on ln(d / 1 m) = table_start + k*table_step, k = 0..size-1
   double table_start, table_step, table_inv_step;
   std::vector<double> table;
 };
@@ -143,12 +143,16 @@ double stokes_number(const ErosionKernel& k, double diameter);
 
 // w(d): erosion per unit particle mass flux at the peak point, sum over the first impact and
 // the rebounds of f(alpha)*|v|^b, divided by the spreading Gamma [(m/s)^b].
-double erosion_weight_direct(const ErosionKernel& k, double diameter);  // exact
-double erosion_weight(const ErosionKernel& k, double diameter);         // table (direct above)
+double erosion_weight_direct(const ErosionKernel& k, double diameter);      // exact
+double erosion_weight(const ErosionKernel& k, double diameter);             // table (direct above)
+double erosion_weight_at_log(const ErosionKernel& k, double log_diameter);  // the same of ln d
 
 // Peak erosion rate [kg/(m^2 s)] from sampled particle diameters [m], each carrying an equal
 // share of the particle mass flow `mass_flow` [kg/s] through the jet (Eq. 29).
 double erosion_rate(const ErosionKernel& k, std::span<const double> diameters, double mass_flow);
+// The same from the diameters' natural logarithms ln(d / 1 m) (mass_log_quantiles).
+double erosion_rate_at_log_sizes(const ErosionKernel& k, std::span<const double> log_diameters,
+                                 double mass_flow);
 
 // The same for the whole Rosin-Rammler mass distribution: adaptive Gauss-Kronrod of
 // w(d) * mass density over d from the cut-off (the exact weight, not the table).

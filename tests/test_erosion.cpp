@@ -314,7 +314,15 @@ TEST_CASE("the w(d) table matches the direct evaluation", "[erosion]") {
   for (double d = 5e-6; d < 500e-6; d *= 1.01) {
     const double w = erosion_weight_direct(k, d);
     if (w > 0.1 * plateau) CHECK(erosion_weight(k, d) == Approx(w).epsilon(2.5e-3));
+    // The table is read in ln d; erosion_weight is that lookup at ln d.
+    CHECK(erosion_weight_at_log(k, std::log(d)) == erosion_weight(k, d));
   }
+  CHECK(erosion_weight(k, 0.0) == 0.0);
+  // The rate from ln-sizes is the rate from the sizes.
+  const std::vector<double> sizes{3e-6, 12e-6, 44e-6, 150e-6, 450e-6};
+  std::vector<double> logs;
+  for (double d : sizes) logs.push_back(std::log(d));
+  CHECK(erosion_rate_at_log_sizes(k, logs, 2e-9) == erosion_rate(k, sizes, 2e-9));
 }
 
 TEST_CASE("Grant-Tabakoff rebounds add little at the near-normal peak", "[erosion]") {

@@ -104,13 +104,13 @@ DirectSample direct_sample(const Config& c, const PreparedRun& run, std::uint64_
   {
     SampleRng rng = make_rng(seed, index, Stream::erosion_particles);
     const std::uint32_t n = settings.erosion_particles;
-    std::vector<double> d(n);
-    for (std::uint32_t k = 0; k < n; ++k) d[k] = (k + uniform_open(rng)) / n;
-    mass_quantiles(m.erosion.size, d, d);
+    std::vector<double> log_d(n);
+    for (std::uint32_t k = 0; k < n; ++k) log_d[k] = (k + uniform_open(rng)) / n;
+    mass_log_quantiles(m.erosion.size, log_d, log_d);
     const ErosionKernel kernel = make_erosion_kernel(nominal.degradation.erosion,
                                                      nominal.degradation.erosion.operating_offset);
     out.erosion_rate_per_mass_flow =
-        m.erosion.C / nominal.degradation.erosion.C * erosion_rate(kernel, d, 1.0);
+        m.erosion.C / nominal.degradation.erosion.C * erosion_rate_at_log_sizes(kernel, log_d, 1.0);
   }
   // Clamping moments (Eqs. 40-43): a quantile per particle, binned on the grid.
   {
@@ -119,26 +119,27 @@ DirectSample direct_sample(const Config& c, const PreparedRun& run, std::uint64_
     const std::uint32_t n = settings.clamping_particles;
     const bool grid = p.diameter_sum == DiameterSum::grid;
     SampleRng rng = make_rng(seed, index, Stream::clamping_particles);
-    std::map<double, std::array<double, 4>> at;  // angular moments per grid diameter
+    // Grid: Eq. 47's count per bin times the bin's moments, in runs of consecutive particles
+    // (GridMomentRuns, the engine's and the serial reference's order of summation).
+    GridMomentRuns runs;
+    const auto bin_moments = [&](std::size_t bin) {
+      return angular_moments(p, dist.d_ref + static_cast<double>(bin) * p.diameter_step);
+    };
     for (std::uint32_t k = 0; k < n; ++k) {
       // Grid: stratum k's own substream; continuous: one stream (random_streams.hpp).
       const double jitter = grid ? clamping_stratum_jitter(seed, index, k) : uniform_open(rng);
-      double d = quantile(dist, (k + jitter) / n);
+      const double d = quantile(dist, (k + jitter) / n);
       if (grid) {
         const auto bin = static_cast<std::size_t>(std::floor((d - dist.d_ref) / p.diameter_step));
-        d = dist.d_ref + static_cast<double>(bin) * p.diameter_step;
+        if (dist.d_ref + static_cast<double>(bin) * p.diameter_step >= sensitive_diameter_max(p))
+          continue;
+        runs.add(bin, 1.0, bin_moments);
+      } else if (d < sensitive_diameter_max(p)) {
+        const std::array<double, 4> a = angular_moments(p, d);
+        for (int i = 0; i < 4; ++i) out.moments[i] += a[i];
       }
-      if (d >= sensitive_diameter_max(p)) continue;
-      std::array<double, 4> a;
-      if (grid) {
-        auto it = at.find(d);
-        if (it == at.end()) it = at.emplace(d, angular_moments(p, d)).first;
-        a = it->second;
-      } else {
-        a = angular_moments(p, d);
-      }
-      for (int i = 0; i < 4; ++i) out.moments[i] += a[i];
     }
+    if (grid) out.moments = runs.finish(bin_moments);
     for (double& v : out.moments) v /= n * std::numbers::pi;
   }
   const double kp_a = kp_crit_static(m.valve, m.demand, m.criteria, 0.0);

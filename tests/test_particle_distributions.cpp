@@ -87,6 +87,27 @@ TEST_CASE("RR batch quantiles agree with the scalar quantile to a few ulp", "[rr
   CHECK(in_place == separate);
 }
 
+TEST_CASE("RR batch log-quantiles are the log of the scalar quantile", "[rr]") {
+  // mass_log_quantiles (no exp) against ln(mass_quantile) (glibc): ln d = ln dbar +
+  // ln(-ln(1-u))/n agrees to a few ulp of its terms, so to ~8 (|ln dbar| + arg) eps absolute
+  // with arg = |ln(-ln(1-u))|/n; allowed 8x that. The same u as the batch test above,
+  // including the first-stratum values where 1 - u rounds to 1.
+  std::vector<double> u{0x1p-59, 0x1p-85, 0x1p-54, 0x1p-53, 1e-12, 1e-6, 0.5, 1.0 - 0x1p-53};
+  for (int k = 0; k < 997; ++k) u.push_back((k + 0.37) / 997.0);
+  for (double spread : {0.7, 1.52, 3.0, 10.0}) {
+    const RosinRammler rr{44e-6, spread};
+    std::vector<double> log_d(u.size());
+    mass_log_quantiles(rr, u, log_d);
+    for (std::size_t i = 0; i < u.size(); ++i) {
+      INFO("spread " << spread << ", u " << u[i]);
+      const double scalar = std::log(mass_quantile(rr, u[i]));
+      const double arg = std::abs(std::log(-std::log1p(-u[i]))) / spread;
+      const double eps = std::numeric_limits<double>::epsilon();
+      CHECK(std::abs(log_d[i] - scalar) <= 8.0 * 8.0 * (std::abs(std::log(44e-6)) + arg) * eps);
+    }
+  }
+}
+
 TEST_CASE("RR mass density integrates to the mass fractions (quadrature)", "[rr]") {
   // int_{d1}^{d2} f_m = Y(d1) - Y(d2); Gauss-Kronrod to 1e-12 relative.
   for (auto [d1, d2] : {std::pair{1e-6, 5e-6}, {5e-6, 44e-6}, {44e-6, 300e-6}}) {

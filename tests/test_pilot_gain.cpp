@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include <boost/math/tools/roots.hpp>
 #include <catch2/catch.hpp>
 
 #include "models/pilot_gain.hpp"
@@ -126,6 +127,37 @@ TEST_CASE("Table 3 curve: through the points, monotone, inverse gives the length
   }
   // At or above kp0 the valve starts failed: zero length.
   CHECK(critical_erosion_length(m, 6.5e10) == 0.0);
+}
+
+TEST_CASE("the PCHIP inverse (Newton on the segment's cubic) agrees with TOMS 748",
+          "[pilot_gain]") {
+  // critical_erosion_length inverts a PCHIP segment by safeguarded Newton on its Hermite
+  // cubic; the independent method is Boost's TOMS 748 on the forward pilot_gain to 2^-52 of
+  // the segment. A 5-point curve with unequal steps (so the slopes differ per segment), and
+  // the Table 3 curve, at 2,000 targets each across kp(0) > kp > kp_last, including the
+  // knots' own values.
+  for (const auto& [le, kp] :
+       {std::pair{kTable3Le, kTable3Kp},
+        std::pair{std::vector<double>{0.0, 0.01 * kMm, 0.035 * kMm, 0.04 * kMm, 0.09 * kMm},
+                  std::vector<double>{6.2e10, 6.0e10, 5.1e10, 4.95e10, 3.0e10}}}) {
+    const PilotGainModel m = make_curve_gain(le, kp);
+    REQUIRE(m.interpolant);
+    std::vector<double> targets(kp.begin() + 1, kp.end() - 1);
+    for (int k = 1; k < 2000; ++k) targets.push_back(kp.back() + (kp[0] - kp.back()) * k / 2000.0);
+    for (const double target : targets) {
+      std::size_t i = 1;
+      while (kp[i] > target) ++i;
+      std::uintmax_t iters = 200;
+      const auto r = boost::math::tools::toms748_solve(
+          [&](double x) { return pilot_gain(m, x) - target; }, le[i - 1], le[i],
+          boost::math::tools::eps_tolerance<double>(52), iters);
+      const double reference = 0.5 * (r.first + r.second);
+      const double newton = critical_erosion_length(m, target);
+      INFO("target " << target);
+      CHECK(std::abs(newton - reference) <= 1e-13 * le[i]);
+      CHECK(pilot_gain(m, newton) == Approx(target).epsilon(1e-14));
+    }
+  }
 }
 
 TEST_CASE("curves with 2-3 points are piecewise linear", "[pilot_gain]") {
