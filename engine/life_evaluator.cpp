@@ -200,7 +200,7 @@ std::string sample_failure_message(const SampleError& e, std::string_view config
 
 struct LifeEvaluator::Workspace {
   SampleModel model;  // the nominal model with the current sample's inputs (apply_inputs)
-  std::vector<double> diameters;
+  std::vector<double> log_diameters;    // ln(d / 1 m) of the erosion particles
   std::optional<ErosionKernel> kernel;  // per-sample kernel when a kernel input is uncertain
   double erosion_unit_rate = 0.0;       // peak rate per kg/s of particle flow [1/m²]
   std::array<double, 4> moments{};      // E[P], E[F P], E[F² P], E[F³ P] (theta ~ U(0, pi))
@@ -298,9 +298,9 @@ double LifeEvaluator::sample_erosion(std::uint64_t seed, std::uint64_t index, Wo
   const ErosionParams& e = w.model.degradation.erosion;
   const std::uint32_t n = settings_.erosion_particles;
   SampleRng rng = make_rng(seed, index, Stream::erosion_particles);
-  w.diameters.resize(n);
-  for (std::uint32_t k = 0; k < n; ++k) w.diameters[k] = (k + uniform_open(rng)) / n;
-  mass_quantiles(e.size, w.diameters, w.diameters);  // vectorised over the n sizes
+  w.log_diameters.resize(n);
+  for (std::uint32_t k = 0; k < n; ++k) w.log_diameters[k] = (k + uniform_open(rng)) / n;
+  mass_log_quantiles(e.size, w.log_diameters, w.log_diameters);  // ln d, vectorised
   const ErosionKernel* kernel = &*shared_kernel_;
   double scale = kernel_C_ > 0.0 ? e.C / kernel_C_ : 0.0;
   if (erosion_kernel_uncertain_) {
@@ -308,26 +308,49 @@ double LifeEvaluator::sample_erosion(std::uint64_t seed, std::uint64_t index, Wo
     kernel = &*w.kernel;
     scale = 1.0;
   }
-  return scale * erosion_rate(*kernel, w.diameters, 1.0);
+  return scale * erosion_rate_at_log_sizes(*kernel, w.log_diameters, 1.0);
 }
 
 // Moments of Eqs. 40-43 over entering particles, theta uniform on (0, pi): d stratified in the
 // modified lognormal, binned to the counting grid when the config sums on it (as Eq. 47
 // does), and the theta integrals of each diameter by Gauss-Legendre (models/clamping.hpp),
-// memoised per grid bin within the sample.
+// memoised per grid bin within the sample. Stratum k's jitter: on the grid, its own
+// substream (clamping_stratum_jitter), so that a stratum lying inside one bin draws nothing;
+// in the continuous sum, where every stratum needs its quantile, the strata's jitters in
+// sequence from one stream.
 void LifeEvaluator::sample_clamping(std::uint64_t seed, std::uint64_t index, Workspace& w) const {
   const ClampingParams& p = w.model.degradation.clamping;
   const ModifiedLognormal& dist = w.model.degradation.clamping_particles;
   const std::uint32_t n = settings_.clamping_particles;
-  const bool grid = p.diameter_sum == DiameterSum::grid;
-  SampleRng rng = make_rng(seed, index, Stream::clamping_particles);
   std::array<double, 4> s{};
-  const ClampingGrid* shared = shared_grid_.get();  // every bin's moments known
-  ClampingGrid& local = w.grid;
-  const ClampingGrid* g =
-      shared ? shared : (grid && make_clamping_grid(p, dist, local) ? &local : nullptr);
+  if (p.diameter_sum == DiameterSum::grid) {
+    const ClampingGrid* shared = shared_grid_.get();  // every bin's moments known
+    ClampingGrid& local = w.grid;
+    if (shared || make_clamping_grid(p, dist, local)) {
+      s = grid_moment_sum(shared ? *shared : local, shared == nullptr, seed, index, w);
+    } else {
+      s = direct_moment_sum(seed, index, w);
+    }
+  } else {
+    s = direct_moment_sum(seed, index, w);
+  }
+  for (double& v : s) v /= n * std::numbers::pi;
+  w.moments = s;
+}
+
+// The grid sum by its bin edges (ClampingGrid). Particle k's u = (k + U)/n lies in its stratum
+// [k/n, (k+1)/n], so the bin only moves up with k, the first stratum past the last edge ends
+// the sum, and a stratum inside one bin (by the guard) needs no uniform. (The stratum bounds
+// k·(1/n) are within 1e-16 of k/n, far inside the guard.)
+std::array<double, 4> LifeEvaluator::grid_moment_sum(const ClampingGrid& g, bool memoise,
+                                                     std::uint64_t seed, std::uint64_t index,
+                                                     Workspace& w) const {
+  const ClampingParams& p = w.model.degradation.clamping;
+  const ModifiedLognormal& dist = w.model.degradation.clamping_particles;
+  const std::uint32_t n = settings_.clamping_particles;
   const auto bin_moments = [&](std::size_t bin) -> const std::array<double, 4>& {
-    if (shared) return shared->moments[bin];
+    if (!memoise) return g.moments[bin];
+    ClampingGrid& local = w.grid;
     if (!local.known[bin]) {
       local.moments[bin] =
           angular_moments(p, dist.d_ref + static_cast<double>(bin) * p.diameter_step);
@@ -335,58 +358,73 @@ void LifeEvaluator::sample_clamping(std::uint64_t seed, std::uint64_t index, Wor
     }
     return local.moments[bin];
   };
-  if (g) {
-    // Edge path (ClampingGrid). Particle k's u = (k + U)/n lies in its stratum [k/n, (k+1)/n],
-    // so the bin only moves up with k, the first stratum past the last edge ends the sum, and
-    // a stratum inside one bin (by the guard) needs its uniform only to keep the stream's
-    // position. (The stratum bounds k·(1/n) are within 1e-16 of k/n, far inside the guard.)
-    const double inv_n = 1.0 / n;
-    std::size_t j = 0;
-    const auto past = [&](double x) {
-      while (j < g->bins && x > g->upper_u[j] + kEdgeGuard) ++j;
-      return j == g->bins;  // this and every later particle: d >= d_max
-    };
-    for (std::uint32_t k = 0; k < n; ++k) {
-      if (past(k * inv_n)) break;
-      std::size_t bin = j;
-      if ((k + 1) * inv_n < g->upper_u[j] - kEdgeGuard) {
-        rng.discard(2);  // the two words of uniform_open
-      } else {
-        const double u = (k + uniform_open(rng)) / n;
-        if (past(u)) break;
-        bin = j;
-        if (u >= g->upper_u[j] - kEdgeGuard) {
-          const double d = quantile(dist, u);
-          bin = static_cast<std::size_t>(std::floor((d - dist.d_ref) / p.diameter_step));
-          if (bin >= g->bins) continue;
-        }
-      }
-      const std::array<double, 4>& m = bin_moments(bin);
-      for (int i = 0; i < 4; ++i) s[i] += m[i];
+  const double inv_n = 1.0 / n;
+  std::size_t j = 0;
+  const auto past = [&](double x) {
+    while (j < g.bins && x > g.upper_u[j] + kEdgeGuard) ++j;
+    return j == g.bins;  // this and every later particle: d >= d_max
+  };
+  GridMomentRuns runs;
+  for (std::uint32_t k = 0; k < n;) {
+    if (past(k * inv_n)) break;
+    const double inside = g.upper_u[j] - kEdgeGuard;
+    if ((k + 1) * inv_n < inside) {
+      // Strata k..e lie inside bin j: counted at once, e the last with (e + 1)/n < inside.
+      std::uint32_t e = k;
+      const double guess = std::floor(inside * n) - 1.0;
+      if (guess > k) e = guess < n - 1 ? static_cast<std::uint32_t>(guess) : n - 1;
+      while (e > k && !((e + 1) * inv_n < inside)) --e;
+      while (e + 1 < n && (e + 2) * inv_n < inside) ++e;
+      runs.add(j, static_cast<double>(e - k + 1), bin_moments);
+      k = e + 1;
+      continue;
     }
-  } else {
-    const double d_max = sensitive_diameter_max(p);
-    for (auto& b : w.bins) b.known = false;
-    for (std::uint32_t k = 0; k < n; ++k) {
-      double d = quantile(dist, (k + uniform_open(rng)) / n);
-      std::size_t bin = 0;
-      if (grid) {
-        bin = static_cast<std::size_t>(std::floor((d - dist.d_ref) / p.diameter_step));
-        d = dist.d_ref + static_cast<double>(bin) * p.diameter_step;
-      }
-      if (d >= d_max) continue;  // larger particles never enter the clearance (Fd = 0)
-      std::array<double, 4> m;
-      if (grid && bin < w.bins.size()) {
-        if (!w.bins[bin].known) w.bins[bin] = {true, angular_moments(p, d)};
-        m = w.bins[bin].moments;
-      } else {
-        m = angular_moments(p, d);
-      }
+    const double u = (k + clamping_stratum_jitter(seed, index, k)) / n;
+    ++k;
+    if (past(u)) break;
+    std::size_t bin = j;
+    if (u >= g.upper_u[j] - kEdgeGuard) {
+      const double d = quantile(dist, u);
+      bin = static_cast<std::size_t>(std::floor((d - dist.d_ref) / p.diameter_step));
+      if (bin >= g.bins) continue;
+    }
+    runs.add(bin, 1.0, bin_moments);
+  }
+  return runs.finish(bin_moments);
+}
+
+// Every stratum's quantile: the continuous sum, and a grid with more bins than ClampingGrid
+// holds (memoised in w.bins as far as it reaches).
+std::array<double, 4> LifeEvaluator::direct_moment_sum(std::uint64_t seed, std::uint64_t index,
+                                                       Workspace& w) const {
+  const ClampingParams& p = w.model.degradation.clamping;
+  const ModifiedLognormal& dist = w.model.degradation.clamping_particles;
+  const std::uint32_t n = settings_.clamping_particles;
+  const bool grid = p.diameter_sum == DiameterSum::grid;
+  const double d_max = sensitive_diameter_max(p);
+  SampleRng rng = make_rng(seed, index, Stream::clamping_particles);
+  for (auto& b : w.bins) b.known = false;
+  const auto bin_moments = [&](std::size_t bin) -> std::array<double, 4> {
+    const double d = dist.d_ref + static_cast<double>(bin) * p.diameter_step;
+    if (bin >= w.bins.size()) return angular_moments(p, d);
+    if (!w.bins[bin].known) w.bins[bin] = {true, angular_moments(p, d)};
+    return w.bins[bin].moments;
+  };
+  GridMomentRuns runs;
+  std::array<double, 4> s{};
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const double jitter = grid ? clamping_stratum_jitter(seed, index, k) : uniform_open(rng);
+    const double d = quantile(dist, (k + jitter) / n);
+    if (grid) {
+      const auto bin = static_cast<std::size_t>(std::floor((d - dist.d_ref) / p.diameter_step));
+      if (dist.d_ref + static_cast<double>(bin) * p.diameter_step >= d_max) continue;
+      runs.add(bin, 1.0, bin_moments);
+    } else if (d < d_max) {  // larger particles never enter the clearance (Fd = 0)
+      const std::array<double, 4> m = angular_moments(p, d);
       for (int i = 0; i < 4; ++i) s[i] += m[i];
     }
   }
-  for (double& v : s) v /= n * std::numbers::pi;
-  w.moments = s;
+  return grid ? runs.finish(bin_moments) : s;
 }
 
 namespace {
