@@ -86,7 +86,11 @@ void map_minus_log1m(std::span<const double> u, std::span<double> out, F f) {
   assert(u.size() == out.size());
   const auto apply = [&f](const Block& x) -> Block {
     const Block w = 1.0 - x;
-    return f((w == 1.0).select(x, (-w.log()) * x / (1.0 - w)));
+    // Kahan's quotient in packets first: Eigen 3.4's select() is evaluated one coefficient
+    // at a time, so a log inside it is 16 scalar glibc calls. Where w = 1 the quotient is
+    // 0/0 and the select discards it.
+    const Block kahan = (-w.log()) * x / (1.0 - w);
+    return f((w == 1.0).select(x, kahan));
   };
   std::size_t i = 0;
   for (; i + kBlock <= u.size(); i += kBlock) {
@@ -111,11 +115,20 @@ void mass_quantiles(const RosinRammler& rr, std::span<const double> u, std::span
 
 void mass_log_quantiles(const RosinRammler& rr, std::span<const double> u,
                         std::span<double> log_d) {
-  // ln d = ln dbar + ln(-ln(1 - u)) / n: mass_quantiles without its exp.
+  assert(u.size() == log_d.size());
+  // ln d = ln dbar + ln(-ln(1 - u)) / n: mass_quantile without its exp, ln(1 - u) by Kahan's
+  // log1p as in mass_quantiles (-u where 1 - u rounds to 1). Scalar glibc log: measured in
+  // the engine's erosion stage (servolife bench, interleaved builds) ~5 % faster than
+  // Eigen's SSE2 packet log (no -march) for the same two logs, and faster than log1p.
   const double log_mean = std::log(rr.mean_diameter);
-  map_minus_log1m(u, log_d, [&rr, log_mean](const Block& minus_log1m) -> Block {
-    return log_mean + minus_log1m.log() / rr.spread;
-  });
+  const double inv_spread = 1.0 / rr.spread;
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    const double x = u[k];
+    assert(x > 0.0 && x < 1.0);
+    const double w = 1.0 - x;
+    const double minus_log1m = w == 1.0 ? x : -std::log(w) * x / (1.0 - w);
+    log_d[k] = log_mean + std::log(minus_log1m) * inv_spread;
+  }
 }
 
 double mass_density(const RosinRammler& rr, double d) {

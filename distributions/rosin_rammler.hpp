@@ -23,7 +23,7 @@ double mass_quantile(const RosinRammler& rr, double u);
 // be the same span.
 void mass_quantiles(const RosinRammler& rr, std::span<const double> u, std::span<double> d);
 
-// ln(mass_quantile(u)) of every u into log_d, vectorised the same way, without the exp:
+// ln(mass_quantile(u)) of every u (each in (0, 1)) into log_d, without the exp:
 // ln d = ln dbar + ln(-ln(1 - u))/n. u and log_d may be the same span.
 void mass_log_quantiles(const RosinRammler& rr, std::span<const double> u, std::span<double> log_d);
 
