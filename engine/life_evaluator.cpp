@@ -338,6 +338,23 @@ void LifeEvaluator::sample_clamping(std::uint64_t seed, std::uint64_t index, Wor
   w.moments = s;
 }
 
+namespace {
+
+// The last stratum e >= k with (e + 1)·(1/n) < x, given that k is one: from the estimate
+// floor(x n) - 1, corrected with the very comparison the strata loop makes, so that the
+// strata counted at once are exactly those the loop would have taken one by one.
+std::uint32_t last_stratum_below(std::uint32_t k, std::uint32_t n, double x) {
+  const double inv_n = 1.0 / n;
+  const double guess = std::floor(x * n) - 1.0;
+  std::uint32_t e = k;
+  if (guess > k) e = guess < n - 1 ? static_cast<std::uint32_t>(guess) : n - 1;
+  while (e > k && !((e + 1) * inv_n < x)) --e;
+  while (e + 1 < n && (e + 2) * inv_n < x) ++e;
+  return e;
+}
+
+}  // namespace
+
 // The grid sum by its bin edges (ClampingGrid). Particle k's u = (k + U)/n lies in its stratum
 // [k/n, (k+1)/n], so the bin only moves up with k, the first stratum past the last edge ends
 // the sum, and a stratum inside one bin (by the guard) needs no uniform. (The stratum bounds
@@ -368,13 +385,8 @@ std::array<double, 4> LifeEvaluator::grid_moment_sum(const ClampingGrid& g, bool
   for (std::uint32_t k = 0; k < n;) {
     if (past(k * inv_n)) break;
     const double inside = g.upper_u[j] - kEdgeGuard;
-    if ((k + 1) * inv_n < inside) {
-      // Strata k..e lie inside bin j: counted at once, e the last with (e + 1)/n < inside.
-      std::uint32_t e = k;
-      const double guess = std::floor(inside * n) - 1.0;
-      if (guess > k) e = guess < n - 1 ? static_cast<std::uint32_t>(guess) : n - 1;
-      while (e > k && !((e + 1) * inv_n < inside)) --e;
-      while (e + 1 < n && (e + 2) * inv_n < inside) ++e;
+    if ((k + 1) * inv_n < inside) {  // strata k..e lie inside bin j: counted at once
+      const std::uint32_t e = last_stratum_below(k, n, inside);
       runs.add(j, static_cast<double>(e - k + 1), bin_moments);
       k = e + 1;
       continue;
