@@ -71,28 +71,12 @@ void BM_RosinRammlerMass256(benchmark::State& state) {
 }
 BENCHMARK(BM_RosinRammlerMass256);
 
-// One uq-baseline sample's erosion sizes as the engine draws them: 64 stratified u, the
-// batch quantiles in d (Eigen packets) and in ln d (scalar glibc, the engine's path).
-std::vector<double> stratified_u64() {
-  std::vector<double> u(64);
-  for (std::size_t k = 0; k < u.size(); ++k) u[k] = (static_cast<double>(k) + 0.37) / 64.0;
-  return u;
-}
-void BM_RosinRammlerMass64Batch(benchmark::State& state) {
-  const RosinRammler rr{44e-6, 1.52};
-  const std::vector<double> u = stratified_u64();
-  std::vector<double> d(u.size());
-  for (auto _ : state) {
-    mass_quantiles(rr, u, d);
-    benchmark::DoNotOptimize(d.data());
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * 64);
-}
-BENCHMARK(BM_RosinRammlerMass64Batch);
+// One uq-baseline sample's erosion sizes as the engine draws them: 64 stratified u, their
+// ln-quantiles (the engine's path; the w(d) table is in ln d).
 void BM_RosinRammlerLogMass64(benchmark::State& state) {
   const RosinRammler rr{44e-6, 1.52};
-  const std::vector<double> u = stratified_u64();
+  std::vector<double> u(64);
+  for (std::size_t k = 0; k < u.size(); ++k) u[k] = (static_cast<double>(k) + 0.37) / 64.0;
   std::vector<double> log_d(u.size());
   for (auto _ : state) {
     mass_log_quantiles(rr, u, log_d);

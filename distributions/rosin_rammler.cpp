@@ -7,7 +7,6 @@
 #include <numbers>
 #include <span>
 
-#include <Eigen/Core>
 #include <boost/math/distributions/weibull.hpp>
 #include <boost/math/special_functions/expint.hpp>
 #include <boost/math/special_functions/gamma.hpp>
@@ -72,54 +71,15 @@ double mass_quantile(const RosinRammler& rr, double u) {
   return rr.mean_diameter * std::exp(std::log(-std::log1p(-u)) / rr.spread);
 }
 
-namespace {
-
-// f(-ln(1 - u)) of every u into out, in blocks of fixed size on the stack (aligned packets,
-// no heap), the tail in one padded block. ln(1 - u) by Kahan's log1p: with w = 1 - u rounded,
-// ln(1 - u) = ln(w) (-u) / (w - 1), and ln(1 - u) = -u to double precision where w rounds to 1
-// (u < 2^-54: a stratified u = (k + U)/n of the first stratum goes down to 2^-53/n).
-constexpr std::size_t kBlock = 16;
-using Block = Eigen::Array<double, kBlock, 1>;
-
-template <class F>
-void map_minus_log1m(std::span<const double> u, std::span<double> out, F f) {
-  assert(u.size() == out.size());
-  const auto apply = [&f](const Block& x) -> Block {
-    const Block w = 1.0 - x;
-    // Kahan's quotient in packets first: Eigen 3.4's select() is evaluated one coefficient
-    // at a time, so a log inside it is 16 scalar glibc calls. Where w = 1 the quotient is
-    // 0/0 and the select discards it.
-    const Block kahan = (-w.log()) * x / (1.0 - w);
-    return f((w == 1.0).select(x, kahan));
-  };
-  std::size_t i = 0;
-  for (; i + kBlock <= u.size(); i += kBlock) {
-    Eigen::Map<Block>(out.data() + i) = apply(Eigen::Map<const Block>(u.data() + i));
-  }
-  if (i < u.size()) {
-    Block x = Block::Constant(0.5);
-    for (std::size_t k = i; k < u.size(); ++k) x[static_cast<Eigen::Index>(k - i)] = u[k];
-    const Block y = apply(x);
-    for (std::size_t k = i; k < u.size(); ++k) out[k] = y[static_cast<Eigen::Index>(k - i)];
-  }
-}
-
-}  // namespace
-
-void mass_quantiles(const RosinRammler& rr, std::span<const double> u, std::span<double> d) {
-  // d = dbar exp(ln(-ln(1 - u)) / n), as mass_quantile.
-  map_minus_log1m(u, d, [&rr](const Block& minus_log1m) -> Block {
-    return rr.mean_diameter * (minus_log1m.log() / rr.spread).exp();
-  });
-}
-
 void mass_log_quantiles(const RosinRammler& rr, std::span<const double> u,
                         std::span<double> log_d) {
   assert(u.size() == log_d.size());
-  // ln d = ln dbar + ln(-ln(1 - u)) / n: mass_quantile without its exp, ln(1 - u) by Kahan's
-  // log1p as in mass_quantiles (-u where 1 - u rounds to 1). Scalar glibc log: measured in
-  // the engine's erosion stage (servolife bench, interleaved builds) ~5 % faster than
-  // Eigen's SSE2 packet log (no -march) for the same two logs, and faster than log1p.
+  // ln d = ln dbar + ln(-ln(1 - u)) / n: mass_quantile without its exp. ln(1 - u) by Kahan's
+  // log1p: with w = 1 - u rounded, ln(1 - u) = ln(w) (-u) / (w - 1), and -u to double
+  // precision where w rounds to 1 (u < 2^-54: a stratified u = (k + U)/n of the first stratum
+  // goes down to 2^-53/n). Scalar glibc log: measured in the engine's erosion stage (servolife
+  // bench, interleaved builds) ~5 % faster than Eigen's SSE2 packet log (no -march) for the
+  // same two logs, and faster than log1p + log.
   const double log_mean = std::log(rr.mean_diameter);
   const double inv_spread = 1.0 / rr.spread;
   for (std::size_t k = 0; k < u.size(); ++k) {

@@ -17,14 +17,10 @@ double mass_fraction_larger(const RosinRammler& rr, double d);
 // Mass-weighted quantile: the size below which a mass fraction u lies (u in [0, 1)).
 double mass_quantile(const RosinRammler& rr, double u);
 
-// mass_quantile of every u (each in (0, 1)) into d, vectorised: Eigen's packet log and exp
-// (SSE2, two doubles at a time) and Kahan's log1p from them. Within a few ulp of the scalar
-// mass_quantile (tests/test_particle_distributions.cpp), not bit-identical to it. u and d may
-// be the same span.
-void mass_quantiles(const RosinRammler& rr, std::span<const double> u, std::span<double> d);
-
 // ln(mass_quantile(u)) of every u (each in (0, 1)) into log_d, without the exp:
-// ln d = ln dbar + ln(-ln(1 - u))/n. u and log_d may be the same span.
+// ln d = ln dbar + ln(-ln(1 - u))/n (the erosion sizes of a sample: the w(d) table is in
+// ln d). Within a few ulp of ln(mass_quantile(u)) (tests/test_particle_distributions.cpp).
+// u and log_d may be the same span.
 void mass_log_quantiles(const RosinRammler& rr, std::span<const double> u, std::span<double> log_d);
 
 // Mass-weighted probability density [1/m].

@@ -322,18 +322,12 @@ void LifeEvaluator::sample_clamping(std::uint64_t seed, std::uint64_t index, Wor
   const ClampingParams& p = w.model.degradation.clamping;
   const ModifiedLognormal& dist = w.model.degradation.clamping_particles;
   const std::uint32_t n = settings_.clamping_particles;
-  std::array<double, 4> s{};
-  if (p.diameter_sum == DiameterSum::grid) {
-    const ClampingGrid* shared = shared_grid_.get();  // every bin's moments known
-    ClampingGrid& local = w.grid;
-    if (shared || make_clamping_grid(p, dist, local)) {
-      s = grid_moment_sum(shared ? *shared : local, shared == nullptr, seed, index, w);
-    } else {
-      s = direct_moment_sum(seed, index, w);
-    }
-  } else {
-    s = direct_moment_sum(seed, index, w);
-  }
+  const ClampingGrid* shared = shared_grid_.get();  // every bin's moments known (grid only)
+  const bool edges =
+      p.diameter_sum == DiameterSum::grid && (shared || make_clamping_grid(p, dist, w.grid));
+  std::array<double, 4> s =
+      edges ? grid_moment_sum(shared ? *shared : w.grid, !shared, seed, index, w)
+            : direct_moment_sum(seed, index, w);
   for (double& v : s) v /= n * std::numbers::pi;
   w.moments = s;
 }

@@ -56,43 +56,15 @@ TEST_CASE("RR mass fraction is e^-1 at dbar and the quantile inverts Eq. 27", "[
   }
 }
 
-TEST_CASE("RR batch quantiles agree with the scalar quantile to a few ulp", "[rr]") {
-  // mass_quantiles (Eigen packet log/exp, Kahan's log1p) against mass_quantile (glibc), an
-  // independent evaluation of the same formula. Both are within a few ulp of the exact value
-  // in ln(-ln(1-u))/n, so d agrees to ~(8 + |ln(-ln(1-u))| / n) eps relative; allowed 8x that.
-  // 2^-59 and 2^-85: the first stratum's smallest u = (0 + 2^-53)/N for N = 64 and for any
-  // N < 2^32, where 1 - u rounds to 1 (Kahan's quotient alone gave 0/0 = NaN there); 2^-54
-  // is the rounding boundary.
-  std::vector<double> u{0x1p-59,     0x1p-85,      0x1p-54, 0x1p-53,
-                        1e-12,       1e-6,         0.5,     1.0 - std::exp(-1.0),
-                        1.0 - 1e-10, 1.0 - 0x1p-53};
-  for (int k = 0; k < 997; ++k) u.push_back((k + 0.37) / 997.0);
-  for (double spread : {0.7, 1.52, 3.0, 10.0}) {
-    const RosinRammler rr{44e-6, spread};
-    std::vector<double> d(u.size());
-    mass_quantiles(rr, u, d);
-    for (std::size_t i = 0; i < u.size(); ++i) {
-      INFO("spread " << spread << ", u " << u[i]);
-      const double scalar = mass_quantile(rr, u[i]);
-      const double arg = std::abs(std::log(-std::log1p(-u[i]))) / spread;
-      const double eps = std::numeric_limits<double>::epsilon();
-      CHECK(std::abs(d[i] / scalar - 1.0) <= 8.0 * (8.0 + arg) * eps);
-    }
-  }
-  // In place (u and d the same span) gives the same values.
-  std::vector<double> in_place = u;
-  mass_quantiles(kPaperRR, in_place, in_place);
-  std::vector<double> separate(u.size());
-  mass_quantiles(kPaperRR, u, separate);
-  CHECK(in_place == separate);
-}
-
 TEST_CASE("RR batch log-quantiles are the log of the scalar quantile", "[rr]") {
-  // mass_log_quantiles (no exp) against ln(mass_quantile) (glibc): ln d = ln dbar +
-  // ln(-ln(1-u))/n agrees to a few ulp of its terms, so to ~8 (|ln dbar| + arg) eps absolute
-  // with arg = |ln(-ln(1-u))|/n; allowed 8x that. The same u as the batch test above,
-  // including the first-stratum values where 1 - u rounds to 1.
-  std::vector<double> u{0x1p-59, 0x1p-85, 0x1p-54, 0x1p-53, 1e-12, 1e-6, 0.5, 1.0 - 0x1p-53};
+  // mass_log_quantiles (Kahan's log1p, no exp) against ln(mass_quantile) (glibc log1p, log,
+  // exp, log), an independent evaluation of the same formula: ln d = ln dbar + ln(-ln(1-u))/n
+  // agrees to a few ulp of its terms, so to ~8 (|ln dbar| + arg) eps absolute with
+  // arg = |ln(-ln(1-u))|/n; allowed 8x that. 2^-59 and 2^-85: the first stratum's smallest
+  // u = (0 + 2^-53)/N for N = 64 and for any N < 2^32, where 1 - u rounds to 1 (Kahan's
+  // quotient alone gives 0/0 = NaN there); 2^-54 is the rounding boundary.
+  std::vector<double> u{0x1p-59, 0x1p-85, 0x1p-54,     0x1p-53,      1e-12,
+                        1e-6,    0.5,     1.0 - 1e-10, 1.0 - 0x1p-53};
   for (int k = 0; k < 997; ++k) u.push_back((k + 0.37) / 997.0);
   for (double spread : {0.7, 1.52, 3.0, 10.0}) {
     const RosinRammler rr{44e-6, spread};
@@ -106,6 +78,12 @@ TEST_CASE("RR batch log-quantiles are the log of the scalar quantile", "[rr]") {
       CHECK(std::abs(log_d[i] - scalar) <= 8.0 * 8.0 * (std::abs(std::log(44e-6)) + arg) * eps);
     }
   }
+  // In place (u and log_d the same span, as the engine calls it) gives the same values.
+  std::vector<double> in_place = u;
+  mass_log_quantiles(kPaperRR, in_place, in_place);
+  std::vector<double> separate(u.size());
+  mass_log_quantiles(kPaperRR, u, separate);
+  CHECK(in_place == separate);
 }
 
 TEST_CASE("RR mass density integrates to the mass fractions (quadrature)", "[rr]") {
