@@ -6,6 +6,10 @@
 //    elapsed time), the speed-up over the first thread count and the parallel efficiency
 //    (speed-up / thread ratio) of each. On a machine shared with other load the best run is
 //    the steadier estimate of what the engine does.
+//  - Independent threads: beside each timed run above one thread, the same samples split into
+//    contiguous ranges evaluated by plain std::threads with nothing shared (independent_rate):
+//    the machine's own speed-up on this work, against which the pipeline's is judged (on a VM
+//    two vCPUs need not give two cores' worth).
 //  - Stage shares: a separate single-thread pass over the same N samples, batch by batch as
 //    the pipeline does (plan points, LifeEvaluator::evaluate_timed, summarize, merge_batch),
 //    with a steady_clock read at every stage boundary inside the sample (the evaluator's
@@ -13,12 +17,14 @@
 //    the plan fill and the accumulation of each batch. The measured cost of one clock read is
 //    subtracted from every interval. The throughput runs are not instrumented.
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -56,6 +62,11 @@ struct ThroughputPoint {
   std::vector<double> samples_per_s;  // each timed run
   double median = 0.0;
   double best = 0.0;  // the fastest run: the one least slowed by the machine's other load
+  // The same samples split statically over `threads` plain threads (independent_rate), for
+  // thread counts above 1: what the machine's cores give on this work with nothing shared.
+  std::vector<double> independent_per_s;
+  double independent_median = 0.0;
+  double independent_best = 0.0;
 };
 
 struct StageReport {
@@ -93,6 +104,62 @@ PreparedRun prepared(const Config& c, std::uint64_t samples, int threads) {
   return run;
 }
 
+// Samples [first, last) batch by batch as the pipeline's stages do (plan fill, evaluate,
+// summarize, merge), on the calling thread, into its own accumulator.
+std::uint64_t evaluate_range(const PreparedRun& run, std::uint64_t first, std::uint64_t last) {
+  const LifeEvaluator& evaluator = *run.evaluator;
+  const std::size_t batch = run.settings.batch_size;
+  const std::size_t D = evaluator.dimensions();
+  const AccumulatorSettings acc_settings = accumulator_settings(run.settings);
+  Accumulator acc(acc_settings);
+  PlanCursor cursor = run.plan->cursor();
+  BatchScratch scratch;
+  BatchSummary summary;
+  std::vector<double> u(batch * D);
+  std::vector<SampleResult> out(batch);
+  for (std::uint64_t b = first; b < last; b += batch) {
+    const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(batch, last - b));
+    const std::span<double> ub(u.data(), n * D);
+    const std::span<SampleResult> ob(out.data(), n);
+    cursor.fill(run.settings.seed, b, ub);
+    evaluator.evaluate(run.settings.seed, b, ub, ob, scratch);
+    acc.summarize(ob, summary);
+    acc.merge_batch(summary);
+  }
+  return acc.count();
+}
+
+// The run's samples split into `threads` contiguous ranges of whole batches, each evaluated by
+// its own std::thread (evaluate_range: no TBB, no token, no shared accumulator) and timed by
+// it; the sum of the threads' samples/s: what this machine's cores give on this work when
+// they run at once with nothing shared (each thread's rate over its own time, so that one
+// finishing early does not count as idle). Below the thread ratio times the 1-thread rate
+// by whatever the cores share: caches, memory bandwidth, on a VM the host's other load.
+double independent_rate(const PreparedRun& run, int threads) {
+  const std::uint64_t samples = run.settings.stopping.samples;
+  const std::uint64_t batch = run.settings.batch_size;
+  const std::uint64_t batches = (samples + batch - 1) / batch;
+  std::vector<double> rates(static_cast<std::size_t>(threads), 0.0);
+  std::vector<std::thread> pool;
+  std::uint64_t total = 0;
+  for (int t = 0; t < threads; ++t) {
+    const auto k = static_cast<std::uint64_t>(t);
+    const std::uint64_t first = std::min(samples, batches * k / threads * batch);
+    const std::uint64_t last = std::min(samples, batches * (k + 1) / threads * batch);
+    total += last - first;
+    pool.emplace_back([&run, &rates, t, first, last] {
+      const Clock::time_point t0 = Clock::now();
+      const std::uint64_t n = evaluate_range(run, first, last);
+      rates[static_cast<std::size_t>(t)] = static_cast<double>(n) / seconds_since(t0);
+    });
+  }
+  for (std::thread& th : pool) th.join();
+  assert(total == samples);
+  double sum = 0.0;
+  for (double r : rates) sum += r;
+  return sum;
+}
+
 // Every thread count's warm-up, then the timed runs interleaved (1, 2, 1, 2, ...), so that a
 // change of the machine's other load during the measurement falls on every thread count
 // alike instead of on the last one measured.
@@ -103,7 +170,9 @@ std::vector<ThroughputPoint> measure_throughput(const Config& c, const BenchOpti
   for (int threads : o.threads) {
     const PreparedRun warm_run = prepared(c, warm, threads);
     run_samples(warm_run.settings, *warm_run.evaluator, *warm_run.plan);
-    points.push_back({threads, {}, 0.0, 0.0});
+    ThroughputPoint point;
+    point.threads = threads;
+    points.push_back(std::move(point));
     runs.push_back(prepared(c, o.samples, threads));
   }
   for (int r = 0; r < o.repeat; ++r) {
@@ -111,11 +180,19 @@ std::vector<ThroughputPoint> measure_throughput(const Config& c, const BenchOpti
       const RunResult result = run_samples(runs[k].settings, *runs[k].evaluator, *runs[k].plan);
       points[k].samples_per_s.push_back(static_cast<double>(result.accumulator.count()) /
                                         result.elapsed_s);
+      if (points[k].threads > 1) {
+        points[k].independent_per_s.push_back(independent_rate(runs[k], points[k].threads));
+      }
     }
   }
   for (ThroughputPoint& p : points) {
     p.median = median(p.samples_per_s);
     p.best = *std::max_element(p.samples_per_s.begin(), p.samples_per_s.end());
+    if (!p.independent_per_s.empty()) {
+      p.independent_median = median(p.independent_per_s);
+      p.independent_best =
+          *std::max_element(p.independent_per_s.begin(), p.independent_per_s.end());
+    }
   }
   return points;
 }
@@ -182,6 +259,13 @@ nlohmann::json config_json(const std::string& path, const std::vector<Throughput
                   {"best_samples_per_s", p.best},
                   {"best_speedup", best_speedup},
                   {"best_efficiency", best_speedup * base.threads / p.threads}});
+    if (!p.independent_per_s.empty()) {
+      tp.back()["independent"] = {{"samples_per_s", p.independent_median},
+                                  {"runs_samples_per_s", p.independent_per_s},
+                                  {"best_samples_per_s", p.independent_best},
+                                  {"speedup", p.independent_median / base.median},
+                                  {"pipeline_fraction", p.median / p.independent_median}};
+    }
   }
   j["throughput"] = tp;
   double total = 0.0;
@@ -213,6 +297,17 @@ std::string config_text(const nlohmann::json& j) {
                      p["threads"].get<int>(), p["samples_per_s"].get<double>(),
                      p["speedup"].get<double>(), 100.0 * p["efficiency"].get<double>(),
                      p["best_samples_per_s"].get<double>(), p["best_speedup"].get<double>());
+  }
+  for (const auto& p : j["throughput"]) {
+    if (!p.contains("independent")) continue;
+    const auto& ind = p["independent"];
+    s += fmt::format(
+        "  {} independent threads (the samples split, no TBB; sum of their rates): {:.0f} (best "
+        "{:.0f}), "
+        "{:.2f}x the median {}-thread rate; the pipeline reaches {:.0f} % of it\n",
+        p["threads"].get<int>(), ind["samples_per_s"].get<double>(),
+        ind["best_samples_per_s"].get<double>(), ind["speedup"].get<double>(),
+        j["throughput"][0]["threads"].get<int>(), 100.0 * ind["pipeline_fraction"].get<double>());
   }
   const auto& st = j["stages"];
   s += fmt::format("  stages (1 thread, instrumented pass, {:.2f} us/sample):\n",

@@ -200,7 +200,7 @@ std::array<double, 4> zone_moments_fixed(const ClampingParams& p, double d) {
     const double gap = local_gap(p, th);
     add(crushing_force_at(gap), pd(gap), wi);
   };
-  nodes(z.theta1, z.theta2, crushing);
+  if (z.theta2 > z.theta1) nodes(z.theta1, z.theta2, crushing);  // else its weights are 0
   if (z.theta3 < kPi) {
     const auto deformation = [&](double v, double wi) {
       const double gap = local_gap(p, z.theta3 - v * v);
@@ -221,7 +221,8 @@ std::array<double, 4> zone_moments_fixed(const ClampingParams& p, double d) {
 
 std::array<double, 4> angular_moments(const ClampingParams& p, double d) {
   std::array<double, 4> m = zone_moments_fixed(p, d);
-  for (double& v : m) v *= interception_efficiency(p);  // P = ε·Pd (Eq. 41)
+  const double eps = interception_efficiency(p);
+  for (double& v : m) v *= eps;  // P = ε·Pd (Eq. 41)
   return m;
 }
 

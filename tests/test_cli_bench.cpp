@@ -45,6 +45,20 @@ TEST_CASE("bench --json: schema and internal consistency", "[cli][bench]") {
             .epsilon(1e-12));
   CHECK(two["best_efficiency"].get<double>() ==
         Approx(two["best_speedup"].get<double>() / 2.0).epsilon(1e-12));
+  // The independent-threads ceiling: only above one thread, one run per timed run, its
+  // median and the pipeline's fraction of it by definition.
+  CHECK_FALSE(c["throughput"][0].contains("independent"));
+  REQUIRE(two.contains("independent"));
+  const auto& ind = two["independent"];
+  auto ind_runs = ind["runs_samples_per_s"].get<std::vector<double>>();
+  REQUIRE(ind_runs.size() == 3);
+  std::sort(ind_runs.begin(), ind_runs.end());
+  CHECK(ind["samples_per_s"].get<double>() == ind_runs[1]);
+  CHECK(ind["best_samples_per_s"].get<double>() == ind_runs[2]);
+  CHECK(ind["speedup"].get<double>() ==
+        Approx(ind_runs[1] / c["throughput"][0]["samples_per_s"].get<double>()).epsilon(1e-12));
+  CHECK(ind["pipeline_fraction"].get<double>() ==
+        Approx(two["samples_per_s"].get<double>() / ind_runs[1]).epsilon(1e-12));
   const auto& st = c["stages"];
   CHECK(st["samples"] == 2048);
   double share = 0.0, us = 0.0;
