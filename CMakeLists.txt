@@ -44,6 +44,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
 
 # Common warning set, applied to every project target through this interface library.
 add_library(servolife_warnings INTERFACE)

@@ -12,3 +12,8 @@ foreach(src IN LISTS BENCH_SOURCES)
                         benchmark::benchmark servolife_warnings)
   target_compile_definitions(${name} PRIVATE SERVOLIFE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# The machine's own 1 -> N thread scaling on shared-nothing work (no Google Benchmark: its
+# multi-threaded rates are per thread, and this needs the wall-time ratio).
+add_executable(host_scaling host_scaling.cpp)
+target_link_libraries(host_scaling PRIVATE Threads::Threads servolife_warnings)

@@ -1,6 +1,7 @@
 // Cost of the distribution evaluations on the Monte-Carlo hot path: one parameter quantile
 // per sample per uncertain parameter; particle-size draws per sample (erosion: Rosin-Rammler
 // by mass, clamping: modified lognormal).
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "distributions/modified_lognormal.hpp"
 #include "distributions/parameter_distribution.hpp"
 #include "distributions/rosin_rammler.hpp"
+#include "distributions/rosin_rammler_strata.hpp"
 
 using namespace servolife;
 using PD = ParameterDistribution;
@@ -71,21 +73,42 @@ void BM_RosinRammlerMass256(benchmark::State& state) {
 }
 BENCHMARK(BM_RosinRammlerMass256);
 
-// One uq-baseline sample's erosion sizes as the engine draws them: 64 stratified u, their
-// ln-quantiles (the engine's path; the w(d) table is in ln d).
-void BM_RosinRammlerLogMass64(benchmark::State& state) {
+// One uq-baseline sample's erosion sizes as the engine draws them: 64 stratified jitters to
+// ln d through the tabulated ln(-ln(1 - u)) (the w(d) table is in ln d); beside it the same
+// sizes with the two logarithms of each evaluated directly.
+void BM_RosinRammlerStrataLogMass64(benchmark::State& state) {
   const RosinRammler rr{44e-6, 1.52};
-  std::vector<double> u(64);
-  for (std::size_t k = 0; k < u.size(); ++k) u[k] = (static_cast<double>(k) + 0.37) / 64.0;
-  std::vector<double> log_d(u.size());
+  const StratifiedReducedLogQuantile table(64);
+  std::vector<double> jitter(64);
+  for (std::size_t k = 0; k < jitter.size(); ++k)
+    jitter[k] = std::fmod(0.37 + 0.61 * static_cast<double>(k), 1.0);
+  std::vector<double> log_d(jitter.size());
   for (auto _ : state) {
-    mass_log_quantiles(rr, u, log_d);
+    stratified_mass_log_quantiles(rr, table, jitter, log_d);
     benchmark::DoNotOptimize(log_d.data());
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * 64);
 }
-BENCHMARK(BM_RosinRammlerLogMass64);
+BENCHMARK(BM_RosinRammlerStrataLogMass64);
+
+void BM_RosinRammlerDirectLogMass64(benchmark::State& state) {
+  const RosinRammler rr{44e-6, 1.52};
+  std::vector<double> jitter(64);
+  for (std::size_t k = 0; k < jitter.size(); ++k)
+    jitter[k] = std::fmod(0.37 + 0.61 * static_cast<double>(k), 1.0);
+  std::vector<double> log_d(jitter.size());
+  const double log_mean = std::log(rr.mean_diameter);
+  for (auto _ : state) {
+    for (std::uint32_t k = 0; k < 64; ++k) {
+      log_d[k] = log_mean + stratum_reduced_log_quantile(k, 64, jitter[k]) / rr.spread;
+    }
+    benchmark::DoNotOptimize(log_d.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * 64);
+}
+BENCHMARK(BM_RosinRammlerDirectLogMass64);
 
 // Number-weighted RR draw (root finding on the incomplete gamma), per particle.
 void BM_RosinRammlerNumberQuantile(benchmark::State& state) {

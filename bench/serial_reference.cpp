@@ -8,6 +8,7 @@
 #include "distributions/cleanliness.hpp"
 #include "distributions/modified_lognormal.hpp"
 #include "distributions/rosin_rammler.hpp"
+#include "distributions/rosin_rammler_strata.hpp"
 #include "engine/life_evaluator.hpp"
 #include "engine/model_setup.hpp"
 #include "engine/random_streams.hpp"
@@ -32,11 +33,13 @@ bool any_input_in(const std::vector<UncertainInput>& inputs, InputGroup g) {
 
 // Eq. 29 from N stratified Rosin-Rammler mass quantiles, per kg/s of particle flow.
 double erosion_per_mass_flow(const ErosionParams& e, const ErosionKernel& kernel, double scale,
-                             std::uint64_t seed, std::uint64_t index, std::uint32_t n) {
+                             const StratifiedReducedLogQuantile& strata, std::uint64_t seed,
+                             std::uint64_t index) {
   SampleRng rng = make_rng(seed, index, Stream::erosion_particles);
+  const std::uint32_t n = strata.strata();
   std::vector<double> log_d(n);
-  for (std::uint32_t k = 0; k < n; ++k) log_d[k] = (k + uniform_open(rng)) / n;
-  mass_log_quantiles(e.size, log_d, log_d);  // the library's batch ln-quantile, as the engine
+  for (std::uint32_t k = 0; k < n; ++k) log_d[k] = stratum_jitter(rng);
+  stratified_mass_log_quantiles(e.size, strata, log_d, log_d);  // tabulated, as the engine
   return scale * erosion_rate_at_log_sizes(kernel, log_d, 1.0);
 }
 
@@ -82,6 +85,7 @@ struct ClassState {
 SerialReference::SerialReference(const Config& c, std::uint64_t samples)
     : run_(prepare_run(c, RunOverrides{samples, std::nullopt, 1, std::nullopt})),
       nominal_{degradation_model(c), c.life.trajectory},
+      erosion_strata_(run_.mc.erosion_particles),
       cursor_(run_.plan->cursor()),
       u_(run_.inputs.size()) {
   if (!any_input_in(run_.inputs, InputGroup::erosion_kernel)) {
@@ -112,12 +116,11 @@ SampleResult SerialReference::evaluate(std::uint64_t index, const std::vector<do
   const ErosionParams& e = m.erosion;
 
   // Erosion (Eq. 29) and clamping moments (Eqs. 40-43) of this valve's particles.
-  const std::uint32_t ne = run_.mc.erosion_particles;
   const double unit_rate =
-      kernel_ ? erosion_per_mass_flow(e, *kernel_, e.C / nominal_.degradation.erosion.C, seed,
-                                      index, ne)
-              : erosion_per_mass_flow(e, make_erosion_kernel(e, e.operating_offset), 1.0, seed,
-                                      index, ne);
+      kernel_ ? erosion_per_mass_flow(e, *kernel_, e.C / nominal_.degradation.erosion.C,
+                                      erosion_strata_, seed, index)
+              : erosion_per_mass_flow(e, make_erosion_kernel(e, e.operating_offset), 1.0,
+                                      erosion_strata_, seed, index);
   const std::array<double, 4> moments =
       clamping_moments(m.clamping, m.clamping_particles, seed, index, run_.mc.clamping_particles);
 

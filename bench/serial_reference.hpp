@@ -18,6 +18,7 @@
 #include <optional>
 #include <vector>
 
+#include "distributions/rosin_rammler_strata.hpp"
 #include "engine/accumulator.hpp"
 #include "engine/config.hpp"
 #include "engine/run_setup.hpp"
@@ -48,6 +49,7 @@ class SerialReference {
   PreparedRun run_;
   SampleModel nominal_;
   std::optional<ErosionKernel> kernel_;  // the nominal model's, unless a kernel input varies
+  StratifiedReducedLogQuantile erosion_strata_;  // ln(-ln(1 - u)) of the erosion strata
   PlanCursor cursor_;
   std::vector<double> u_;
 };

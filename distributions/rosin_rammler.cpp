@@ -5,7 +5,6 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
-#include <span>
 
 #include <boost/math/distributions/weibull.hpp>
 #include <boost/math/special_functions/expint.hpp>
@@ -69,26 +68,6 @@ double mass_quantile(const RosinRammler& rr, double u) {
   // this is the inner loop of the erosion particle sampling). Relative error about
   // (2 + |ln(-ln(1-u))|/n) ulp, below 30 ulp for every u in [2^-53, 1 - 2^-53].
   return rr.mean_diameter * std::exp(std::log(-std::log1p(-u)) / rr.spread);
-}
-
-void mass_log_quantiles(const RosinRammler& rr, std::span<const double> u,
-                        std::span<double> log_d) {
-  assert(u.size() == log_d.size());
-  // ln d = ln dbar + ln(-ln(1 - u)) / n: mass_quantile without its exp. ln(1 - u) by Kahan's
-  // log1p: with w = 1 - u rounded, ln(1 - u) = ln(w) (-u) / (w - 1), and -u to double
-  // precision where w rounds to 1 (u < 2^-54: a stratified u = (k + U)/n of the first stratum
-  // goes down to 2^-53/n). Scalar glibc log: measured in the engine's erosion stage (servolife
-  // bench, interleaved builds) ~5 % faster than Eigen's SSE2 packet log (no -march) for the
-  // same two logs, and faster than log1p + log.
-  const double log_mean = std::log(rr.mean_diameter);
-  const double inv_spread = 1.0 / rr.spread;
-  for (std::size_t k = 0; k < u.size(); ++k) {
-    const double x = u[k];
-    assert(x > 0.0 && x < 1.0);
-    const double w = 1.0 - x;
-    const double minus_log1m = w == 1.0 ? x : -std::log(w) * x / (1.0 - w);
-    log_d[k] = log_mean + std::log(minus_log1m) * inv_spread;
-  }
 }
 
 double mass_density(const RosinRammler& rr, double d) {

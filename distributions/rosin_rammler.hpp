@@ -2,7 +2,6 @@
 // Rosin-Rammler particle-size distribution (paper Eqs. 27-28), used for erosion particles.
 // Y(d) = exp(-(d/dbar)^n) is the MASS fraction of particles larger than d.
 // Sizes in metres.
-#include <span>
 
 namespace servolife {
 
@@ -16,12 +15,6 @@ double mass_fraction_larger(const RosinRammler& rr, double d);
 
 // Mass-weighted quantile: the size below which a mass fraction u lies (u in [0, 1)).
 double mass_quantile(const RosinRammler& rr, double u);
-
-// ln(mass_quantile(u)) of every u (each in (0, 1)) into log_d, without the exp:
-// ln d = ln dbar + ln(-ln(1 - u))/n (the erosion sizes of a sample: the w(d) table is in
-// ln d). Within a few ulp of ln(mass_quantile(u)) (tests/test_particle_distributions.cpp).
-// u and log_d may be the same span.
-void mass_log_quantiles(const RosinRammler& rr, std::span<const double> u, std::span<double> log_d);
 
 // Mass-weighted probability density [1/m].
 double mass_density(const RosinRammler& rr, double d);

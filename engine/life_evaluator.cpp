@@ -15,6 +15,7 @@
 #include "distributions/cleanliness.hpp"
 #include "distributions/modified_lognormal.hpp"
 #include "distributions/rosin_rammler.hpp"
+#include "distributions/rosin_rammler_strata.hpp"
 #include "engine/random_streams.hpp"
 #include "models/clamping.hpp"
 #include "models/failure_criteria.hpp"
@@ -235,7 +236,11 @@ struct LifeEvaluator::Workspace {
 
 LifeEvaluator::LifeEvaluator(SampleModel nominal, std::vector<UncertainInput> inputs,
                              LifeEvaluatorSettings settings)
-    : nominal_(std::move(nominal)), inputs_(std::move(inputs)), settings_(settings) {
+    : nominal_(std::move(nominal)),
+      inputs_(std::move(inputs)),
+      settings_(settings),
+      erosion_strata_(
+          std::make_shared<const StratifiedReducedLogQuantile>(settings.erosion_particles)) {
   for (const auto& in : inputs_) {
     dynamics_uncertain_ |= is_group(in, InputGroup::dynamics);
     erosion_kernel_uncertain_ |= is_group(in, InputGroup::erosion_kernel);
@@ -293,14 +298,15 @@ void LifeEvaluator::apply_inputs(const double* u, Workspace& w, SampleTrace* tra
   finish_inputs(w.model);
 }
 
-// Eq. 29 from sampled sizes: stratified mass quantiles u_k = (k + U_k)/N of Rosin-Rammler.
+// Eq. 29 from sampled sizes: stratified mass quantiles u_k = (k + U_k)/N of Rosin-Rammler, in
+// ln d from the tabulated ln(-ln(1 - u_k)) (distributions/rosin_rammler_strata.hpp).
 double LifeEvaluator::sample_erosion(std::uint64_t seed, std::uint64_t index, Workspace& w) const {
   const ErosionParams& e = w.model.degradation.erosion;
   const std::uint32_t n = settings_.erosion_particles;
   SampleRng rng = make_rng(seed, index, Stream::erosion_particles);
   w.log_diameters.resize(n);
-  for (std::uint32_t k = 0; k < n; ++k) w.log_diameters[k] = (k + uniform_open(rng)) / n;
-  mass_log_quantiles(e.size, w.log_diameters, w.log_diameters);  // ln d, vectorised
+  for (std::uint32_t k = 0; k < n; ++k) w.log_diameters[k] = stratum_jitter(rng);
+  stratified_mass_log_quantiles(e.size, *erosion_strata_, w.log_diameters, w.log_diameters);
   const ErosionKernel* kernel = &*shared_kernel_;
   double scale = kernel_C_ > 0.0 ? e.C / kernel_C_ : 0.0;
   if (erosion_kernel_uncertain_) {

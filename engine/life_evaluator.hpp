@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "distributions/cleanliness.hpp"
+#include "distributions/rosin_rammler_strata.hpp"
 #include "engine/pipeline.hpp"
 #include "engine/uncertain_inputs.hpp"
 #include "models/erosion.hpp"
@@ -147,8 +148,10 @@ class LifeEvaluator final : public BatchEvaluator {
   bool dynamics_uncertain_ = false;
   bool erosion_kernel_uncertain_ = false;
   std::optional<ErosionKernel> shared_kernel_;  // when no kernel input is uncertain
-  double kernel_C_ = 0.0;                       // C the shared kernel was built with
-  double kp_crit_at_zero_ = 0.0;                // nominal kp_crit(Ff1) = a + b*Ff1
+  // ln(-ln(1 - u)) of the erosion strata u = (k + U)/N, tabulated once for N
+  std::shared_ptr<const StratifiedReducedLogQuantile> erosion_strata_;
+  double kernel_C_ = 0.0;         // C the shared kernel was built with
+  double kp_crit_at_zero_ = 0.0;  // nominal kp_crit(Ff1) = a + b*Ff1
   double kp_crit_slope_ = 0.0;
   static constexpr std::size_t kClassSlots = kGjbMaxCode - kGjbMinCode + 1;
   std::array<double, kClassSlots> class_particles_{};  // Nn of each class [1/m³]

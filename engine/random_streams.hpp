@@ -73,6 +73,13 @@ inline double uniform_open(SampleRng& rng) {
   return word_to_open01((hi << 32) | lo);
 }
 
+// A stratum's jitter strictly inside (0, 1) from one 32-bit output w: (w + 1/2) 2^-32. With
+// N strata, u = (k + U)/N resolves 2^-32/N, far below any size the samples can tell apart.
+inline double stratum_jitter(SampleRng& rng) {
+  static_assert(sizeof(SampleRng::result_type) == 4);
+  return (static_cast<double>(rng()) + 0.5) * 0x1p-32;
+}
+
 // The jitter U_k of clamping stratum k, u_k = (k + U_k)/N, of a grid sum: from its own
 // substream k + 1 of the clamping stream, so that the strata lying inside one grid bin, which
 // need no uniform, draw nothing (a sample draws ~10 of its ~250). The continuous sum, where

@@ -18,7 +18,7 @@ constexpr double kDegree = kPi / 180.0;
 
 // Grid of the per-kernel w(d) table, uniform in ln d: from the cut-off d_c to kTableEnd.
 // Larger particles (P < 1e-10 for the paper's RR) fall back to the direct evaluation. In ln d
-// so that a sampled size needs no exp (mass_log_quantiles), and the steep rise of w just
+// so that a sampled size needs no exp (stratified_mass_log_quantiles), and the steep rise of w just
 // above d_c gets the finest steps (0.9 % of d everywhere for d_c = 5 µm).
 constexpr double kTableEnd = 400e-6;
 constexpr std::size_t kTablePoints = 512;

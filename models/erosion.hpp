@@ -150,7 +150,7 @@ double erosion_weight_at_log(const ErosionKernel& k, double log_diameter);  // t
 // Peak erosion rate [kg/(m^2 s)] from sampled particle diameters [m], each carrying an equal
 // share of the particle mass flow `mass_flow` [kg/s] through the jet (Eq. 29).
 double erosion_rate(const ErosionKernel& k, std::span<const double> diameters, double mass_flow);
-// The same from the diameters' natural logarithms ln(d / 1 m) (mass_log_quantiles).
+// The same from the diameters' natural logarithms ln(d / 1 m) (stratified_mass_log_quantiles).
 double erosion_rate_at_log_sizes(const ErosionKernel& k, std::span<const double> log_diameters,
                                  double mass_flow);
 

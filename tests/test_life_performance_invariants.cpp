@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "distributions/cleanliness.hpp"
+#include "distributions/rosin_rammler_strata.hpp"
 #include "engine/config.hpp"
 #include "engine/model_setup.hpp"
 #include "engine/random_streams.hpp"
@@ -105,8 +106,8 @@ DirectSample direct_sample(const Config& c, const PreparedRun& run, std::uint64_
     SampleRng rng = make_rng(seed, index, Stream::erosion_particles);
     const std::uint32_t n = settings.erosion_particles;
     std::vector<double> log_d(n);
-    for (std::uint32_t k = 0; k < n; ++k) log_d[k] = (k + uniform_open(rng)) / n;
-    mass_log_quantiles(m.erosion.size, log_d, log_d);
+    for (std::uint32_t k = 0; k < n; ++k) log_d[k] = stratum_jitter(rng);
+    stratified_mass_log_quantiles(m.erosion.size, StratifiedReducedLogQuantile(n), log_d, log_d);
     const ErosionKernel kernel = make_erosion_kernel(nominal.degradation.erosion,
                                                      nominal.degradation.erosion.operating_offset);
     out.erosion_rate_per_mass_flow =

@@ -1,6 +1,7 @@
 // Particle-size distributions: Rosin-Rammler (Eqs. 27-28) and the modified lognormal
 // (Eq. 44). Expected values come from closed forms, independent numerical quadrature
 // (Boost Gauss-Kronrod), the paper's Table 2 and the spec's section 5.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -16,6 +17,7 @@
 #include "distributions/goodness_of_fit.hpp"
 #include "distributions/modified_lognormal.hpp"
 #include "distributions/rosin_rammler.hpp"
+#include "distributions/rosin_rammler_strata.hpp"
 
 using namespace servolife;
 
@@ -56,34 +58,87 @@ TEST_CASE("RR mass fraction is e^-1 at dbar and the quantile inverts Eq. 27", "[
   }
 }
 
-TEST_CASE("RR batch log-quantiles are the log of the scalar quantile", "[rr]") {
-  // mass_log_quantiles (Kahan's log1p, no exp) against ln(mass_quantile) (glibc log1p, log,
-  // exp, log), an independent evaluation of the same formula: ln d = ln dbar + ln(-ln(1-u))/n
-  // agrees to a few ulp of its terms, so to ~8 (|ln dbar| + arg) eps absolute with
-  // arg = |ln(-ln(1-u))|/n; allowed 8x that. 2^-59 and 2^-85: the first stratum's smallest
-  // u = (0 + 2^-53)/N for N = 64 and for any N < 2^32, where 1 - u rounds to 1 (Kahan's
-  // quotient alone gives 0/0 = NaN there); 2^-54 is the rounding boundary.
-  std::vector<double> u{0x1p-59, 0x1p-85, 0x1p-54,     0x1p-53,      1e-12,
+TEST_CASE("RR log-quantiles of the strata are the log of the scalar quantile", "[rr]") {
+  // ln dbar + r(u)/n (r = ln(-ln(1 - u)), Kahan's log1p, no exp) against ln(mass_quantile)
+  // (glibc log1p, log, exp, log), an independent evaluation of the same formula: they agree
+  // to a few ulp of their terms, so to ~8 (|ln dbar| + arg) eps absolute with
+  // arg = |ln(-ln(1-u))|/n; allowed 8x that. 2^-39 and 2^-85: the first stratum's smallest
+  // u = 2^-33/N for N = 64 and below any N < 2^52, where 1 - u rounds to 1 (Kahan's quotient
+  // alone gives 0/0 = NaN there); 2^-54 is the rounding boundary.
+  std::vector<double> u{0x1p-39, 0x1p-85, 0x1p-54,     0x1p-53,      1e-12,
                         1e-6,    0.5,     1.0 - 1e-10, 1.0 - 0x1p-53};
   for (int k = 0; k < 997; ++k) u.push_back((k + 0.37) / 997.0);
+  const double eps = std::numeric_limits<double>::epsilon();
   for (double spread : {0.7, 1.52, 3.0, 10.0}) {
     const RosinRammler rr{44e-6, spread};
-    std::vector<double> log_d(u.size());
-    mass_log_quantiles(rr, u, log_d);
-    for (std::size_t i = 0; i < u.size(); ++i) {
-      INFO("spread " << spread << ", u " << u[i]);
-      const double scalar = std::log(mass_quantile(rr, u[i]));
-      const double arg = std::abs(std::log(-std::log1p(-u[i]))) / spread;
-      const double eps = std::numeric_limits<double>::epsilon();
-      CHECK(std::abs(log_d[i] - scalar) <= 8.0 * 8.0 * (std::abs(std::log(44e-6)) + arg) * eps);
+    for (double x : u) {
+      INFO("spread " << spread << ", u " << x);
+      const double scalar = std::log(mass_quantile(rr, x));
+      const double log_d = std::log(44e-6) + reduced_log_quantile(x) / spread;
+      const double arg = std::abs(std::log(-std::log1p(-x))) / spread;
+      CHECK(std::abs(log_d - scalar) <= 8.0 * 8.0 * (std::abs(std::log(44e-6)) + arg) * eps);
     }
   }
-  // In place (u and log_d the same span, as the engine calls it) gives the same values.
-  std::vector<double> in_place = u;
-  mass_log_quantiles(kPaperRR, in_place, in_place);
-  std::vector<double> separate(u.size());
-  mass_log_quantiles(kPaperRR, u, separate);
-  CHECK(in_place == separate);
+  // In a stratum's upper half r comes from 1 - u = (N - k - xi)/N: the same value as from u
+  // to the rounding of u there (2^-53/(1 - u) relative in 1 - u, here at most 2^-53 * 64).
+  for (std::uint32_t k : {32u, 40u, 63u}) {
+    for (double xi : {1e-9, 0.25, 0.5, 1.0 - 1e-9}) {
+      const double v = 1.0 - (k + xi) / 64.0;
+      CHECK(stratum_reduced_log_quantile(k, 64, xi) ==
+            Approx(reduced_log_quantile((k + xi) / 64.0)).margin(64.0 * eps / (v * -std::log(v))));
+    }
+  }
+}
+
+TEST_CASE("RR tabulated strata agree with the direct reduced log quantile", "[rr]") {
+  // StratifiedReducedLogQuantile against stratum_reduced_log_quantile at 200 jitters per
+  // stratum (uniform from mt19937, independent of the construction's 33 check points per
+  // piece) and at the stratum ends 2^-32/2 and 1 - 2^-32/2 of a 32-bit jitter. Bound: the
+  // construction's 1e-13 tolerance; allowed 2e-13 between its check points. N = 1 and 2 have
+  // no interior stratum (every stratum direct, so equal); N = 65536 is the config's maximum.
+  boost::random::mt19937_64 gen(20261215);
+  boost::random::uniform_01<double> unit;
+  for (std::uint32_t n : {1u, 2u, 3u, 7u, 64u, 1000u, 65536u}) {
+    const StratifiedReducedLogQuantile table(n);
+    CHECK(table.max_error() <= StratifiedReducedLogQuantile::kTolerance);
+    const std::uint32_t step = n > 1000 ? 97 : 1;
+    double worst = 0.0;
+    for (std::uint32_t k = 0; k < n; k += step) {
+      std::vector<double> xi{0x1p-33, 1.0 - 0x1p-33};
+      for (int i = 0; i < 200; ++i) xi.push_back(std::max(unit(gen), 0x1p-33));
+      for (double x : xi) {
+        const double direct = stratum_reduced_log_quantile(k, n, x);
+        if (k == 0 || k + 1 == n) REQUIRE(table(k, x) == direct);
+        worst = std::max(worst, std::abs(table(k, x) - direct));
+      }
+    }
+    INFO("N " << n << ", pieces " << table.pieces());
+    CHECK(worst <= 2e-13);
+  }
+  // N = 64 (uq-baseline): the strata next to the ends need the most pieces, the middle one.
+  CHECK(StratifiedReducedLogQuantile(64).pieces() < 200);
+}
+
+TEST_CASE("RR stratified ln-quantiles: ln dbar + r/n, in place or not", "[rr]") {
+  const StratifiedReducedLogQuantile table(64);
+  std::vector<double> jitter(64);
+  for (std::size_t k = 0; k < jitter.size(); ++k)
+    jitter[k] = std::fmod(0.37 + 0.61 * static_cast<double>(k), 1.0);
+  std::vector<double> log_d(jitter.size());
+  stratified_mass_log_quantiles(kPaperRR, table, jitter, log_d);
+  const double eps = std::numeric_limits<double>::epsilon();
+  for (std::uint32_t k = 0; k < 64; ++k) {
+    // The quantile of the stratum's fraction: within the table's 2e-13/n, the rounding of u
+    // in mass_quantile's ln(1 - u) (as above, /n) and 1e-14 for ln dbar and the exp/log.
+    const double u = (k + jitter[k]) / 64.0;
+    const double rounding = 64.0 * eps / ((1.0 - u) * -std::log1p(-u));
+    CHECK(log_d[k] == Approx(std::log(mass_quantile(kPaperRR, u)))
+                          .epsilon(0)
+                          .margin((2e-13 + rounding) / 1.52 + 1e-14));
+  }
+  std::vector<double> in_place = jitter;
+  stratified_mass_log_quantiles(kPaperRR, table, in_place, in_place);
+  CHECK(in_place == log_d);
 }
 
 TEST_CASE("RR mass density integrates to the mass fractions (quadrature)", "[rr]") {
