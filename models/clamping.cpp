@@ -156,6 +156,25 @@ double zone_integral(const ClampingParams& p, double d, int power) {
   return sum;
 }
 
+// The 10-point Gauss-Legendre rule on [a, b]: Boost stores the non-negative abscissae of the
+// symmetric rule, ±x share a weight; nodes in the order mid + half·x_i, mid - half·x_i.
+struct GaussNodes {
+  using Rule = boost::math::quadrature::gauss<double, 10>;
+  static constexpr std::size_t kCount = 10;
+  std::array<double, kCount> at{}, weight{};
+  void set(double a, double b) {
+    const auto& x = Rule::abscissa();
+    const auto& w = Rule::weights();
+    assert(x.size() == kCount / 2 && x[0] != 0.0);  // an even rule: no node at the centre
+    const double half = 0.5 * (b - a), mid = 0.5 * (a + b);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      at[2 * i] = mid + half * x[i];
+      at[2 * i + 1] = mid - half * x[i];
+      weight[2 * i] = weight[2 * i + 1] = w[i] * half;
+    }
+  }
+};
+
 // {∫ Pd, ∫ F·Pd, ∫ F²·Pd, ∫ F³·Pd} dθ over the zones with a fixed Gauss-Legendre rule on
 // each zone (same substitution at θ3 as zone_integral): cheap enough per sampled particle.
 // The per-node expressions are those of local_gap, crushing_force, deformation_force and the
@@ -169,13 +188,6 @@ std::array<double, 4> zone_moments_fixed(const ClampingParams& p, double d) {
   const double one_minus_s = 1.0 - crushing_strain(p);
   const double sqrt_d = std::sqrt(d);
   const double material = deformation_factor(p);
-  const auto add = [&](double force, double pd, double weight) {
-    const double w = pd * weight;
-    m[0] += w;
-    m[1] += w * force;
-    m[2] += w * force * force;
-    m[3] += w * force * force * force;
-  };
   const auto pd = [&](double gap) { return std::max(0.0, (gap - dmin) / (d - dmin)); };
   const auto crushing_force_at = [&](double gap) {
     const double ddx = gap / one_minus_s;              // Eq. 37
@@ -185,35 +197,42 @@ std::array<double, 4> zone_moments_fixed(const ClampingParams& p, double d) {
     const double squeeze = std::max(0.0, d - gap);  // Eq. 39
     return kPi * sqrt_d * squeeze * std::sqrt(squeeze) * material;
   };
-  using Rule = boost::math::quadrature::gauss<double, 10>;
-  const auto& x = Rule::abscissa();
-  const auto& w = Rule::weights();
-  // Boost stores the non-negative abscissae of the symmetric rule; ±x share a weight.
-  const auto nodes = [&](double a, double b, auto&& at) {
-    const double half = 0.5 * (b - a), mid = 0.5 * (a + b);
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      at(mid + half * x[i], w[i] * half);
-      if (x[i] != 0.0) at(mid - half * x[i], w[i] * half);
+  // One zone: the rule's nodes θ_j and weights (GaussNodes), the gaps h_θ at all of them (the
+  // cos calls in one loop), the forces, then the sums in node order.
+  GaussNodes g;
+  std::array<double, GaussNodes::kCount> gap{}, force{}, weight{};
+  const auto gaps = [&] {
+    for (std::size_t j = 0; j < g.kCount; ++j) gap[j] = local_gap(p, g.at[j]);
+  };
+  const auto sum = [&] {
+    for (std::size_t j = 0; j < g.kCount; ++j) weight[j] = pd(gap[j]) * g.weight[j];
+    for (std::size_t j = 0; j < g.kCount; ++j) {
+      m[0] += weight[j];
+      m[1] += weight[j] * force[j];
+      m[2] += weight[j] * force[j] * force[j];
+      m[3] += weight[j] * force[j] * force[j] * force[j];
     }
   };
-  const auto crushing = [&](double th, double wi) {
-    const double gap = local_gap(p, th);
-    add(crushing_force_at(gap), pd(gap), wi);
-  };
-  if (z.theta2 > z.theta1) nodes(z.theta1, z.theta2, crushing);  // else its weights are 0
-  if (z.theta3 < kPi) {
-    const auto deformation = [&](double v, double wi) {
-      const double gap = local_gap(p, z.theta3 - v * v);
-      add(deformation_force_at(gap), pd(gap), wi * 2.0 * v);  // dθ = 2v dv
-    };
-    nodes(0.0, std::sqrt(z.theta3 - z.theta2), deformation);
-  } else {
-    const auto deformation = [&](double th, double wi) {
-      const double gap = local_gap(p, th);
-      add(deformation_force_at(gap), pd(gap), wi);
-    };
-    nodes(z.theta2, z.theta3, deformation);
+  if (z.theta2 > z.theta1) {  // else its weights are 0
+    g.set(z.theta1, z.theta2);
+    gaps();
+    for (std::size_t j = 0; j < g.kCount; ++j) force[j] = crushing_force_at(gap[j]);
+    sum();
   }
+  if (!(z.theta3 > z.theta2)) return m;  // an empty deformation zone: weights 0
+  if (z.theta3 < kPi) {
+    g.set(0.0, std::sqrt(z.theta3 - z.theta2));  // nodes v, θ = θ3 - v², dθ = 2v dv
+    for (std::size_t j = 0; j < g.kCount; ++j) {
+      const double v = g.at[j];
+      g.at[j] = z.theta3 - v * v;
+      g.weight[j] = g.weight[j] * 2.0 * v;
+    }
+  } else {
+    g.set(z.theta2, z.theta3);
+  }
+  gaps();
+  for (std::size_t j = 0; j < g.kCount; ++j) force[j] = deformation_force_at(gap[j]);
+  sum();
   return m;
 }
 
