@@ -5,6 +5,7 @@
 #include "engine/input_error.hpp"
 #include "engine/output.hpp"
 #include "engine/sha256.hpp"
+#include "engine/version.hpp"
 
 namespace servolife {
 
@@ -90,6 +91,7 @@ void write_identity(ByteWriter& w, const RunIdentity& id) {
   w.put(id.sketch.relative_width);
   w.put(id.trace_confidence);
   w.put(id.trace_growth);
+  w.put(id.sample_revision);
 }
 
 RunIdentity read_identity(ByteReader& r) {
@@ -107,6 +109,7 @@ RunIdentity read_identity(ByteReader& r) {
   id.sketch.relative_width = r.get<double>();
   id.trace_confidence = r.get<double>();
   id.trace_growth = r.get<double>();
+  id.sample_revision = r.get<std::uint32_t>();
   return id;
 }
 
@@ -131,6 +134,7 @@ RunIdentity run_identity(std::string_view config_sha256, std::string_view plan,
   id.sketch = s.sketch;
   id.trace_confidence = s.trace_confidence;
   id.trace_growth = s.trace_growth;
+  id.sample_revision = kSampleRevision;
   return id;
 }
 
@@ -153,6 +157,8 @@ std::vector<std::string> identity_differences(const RunIdentity& a, const RunIde
   if (!(a.sketch == b.sketch)) out.emplace_back("quantile sketch settings differ");
   diff("trace confidence", a.trace_confidence, b.trace_confidence);
   diff("trace growth", a.trace_growth, b.trace_growth);
+  diff("sample revision (the per-sample model and streams of the build that wrote it)",
+       a.sample_revision, b.sample_revision);
   return out;
 }
 

@@ -5,7 +5,8 @@
 // DIR/checkpoint.bin, little-endian (engine/byte_io.hpp; doubles as their bit patterns):
 //   "SVLCHKPT" (8 bytes) | version u32 | payload size u64 | payload | SHA-256 of the payload
 //   (64 hex characters)
-// payload (version 1): RunIdentity | config path | samples.csv byte count u64 (0: none) |
+// payload (version 2): RunIdentity (with the build's sample revision) | config path | samples.csv
+// byte count u64 (0: none) |
 //   PipelineState (batches, accumulator, convergence trace, next trace count, stopping
 //   schedule).
 // Written atomically (write_file_atomic): a reader sees the old or the new checkpoint.
@@ -20,7 +21,7 @@
 
 namespace servolife {
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: RunIdentity::sample_revision
 
 // What defines a run's result: a resumed run must match it exactly. Threads are not part
 // of it (they never change a bit).
@@ -36,6 +37,7 @@ struct RunIdentity {
   SketchSettings sketch{};
   double trace_confidence = 0.0;
   double trace_growth = 0.0;
+  std::uint32_t sample_revision = 0;  // kSampleRevision (engine/version.hpp) of the build
   bool operator==(const RunIdentity&) const = default;
 };
 

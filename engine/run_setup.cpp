@@ -94,6 +94,7 @@ PreparedRun prepare_run(const Config& c, const RunOverrides& o) {
   m.clamping_particles = run.mc.clamping_particles;
   m.trajectory = describe_trajectory(c.life.trajectory);
   m.version = kVersion;
+  m.sample_revision = kSampleRevision;
   return run;
 }
 

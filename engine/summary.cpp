@@ -238,6 +238,7 @@ nlohmann::json summary_json(const RunMetadata& meta, const std::vector<Uncertain
                             const RunResult& r, const LifeStatistics& s, const LifeAnalysis& a) {
   nlohmann::json j;
   j["servolife_version"] = meta.version;
+  j["sample_revision"] = meta.sample_revision;
   j["config"] = meta.config;
   j["config_sha256"] = meta.config_sha256;
   j["seed"] = meta.seed;

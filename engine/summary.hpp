@@ -2,6 +2,7 @@
 // The result documents of a Monte-Carlo run: summary.json (schema in the README) and the
 // readable summary printed on stdout.
 #include <chrono>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,7 @@ struct RunMetadata {
   std::uint32_t clamping_particles = 0;
   std::string trajectory;
   std::string version;
+  std::uint32_t sample_revision = 0;  // kSampleRevision of the build that ran the samples
 };
 
 // ISO 8601 UTC, to the second ("2026-12-14T23:45:12Z"): summary.json's timing.finished_utc.

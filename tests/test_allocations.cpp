@@ -327,10 +327,11 @@ TEST_CASE("run_samples: the allocation count does not depend on the number of sa
       CHECK(counted4.heap == counted.heap);
       INFO("malloc-level count " << counted.heap);
       // What the fixed count is (measured: uq-baseline 213 at 1 thread, 398 at 2; baseline
-      // 187 / 356; malloc-level the same: oneTBB allocated nothing more): about 46 per token slot (the slot, its u/results buffers, the workspace,
-      // and the batch summary's four vectors grown by doubling up to the 1024 failures of its
-      // first batch: 3 x 11 of them) and about 25 per run (slot ring, accumulator, classes,
-      // trace points, statistics of the stopping decision). Bound: 50 per slot + 50.
+      // 187 / 356; malloc-level the same: oneTBB allocated nothing more): about 46 per token slot
+      // (the slot, its u/results buffers, the workspace, and the batch summary's four vectors grown
+      // by doubling up to the 1024 failures of its first batch: 3 x 11 of them) and about 25 per
+      // run (slot ring, accumulator, classes, trace points, statistics of the stopping decision).
+      // Bound: 50 per slot + 50.
       const std::uint64_t tokens = 4 * static_cast<std::uint64_t>(threads);
       CHECK(n <= 50 * tokens + 50);
     }

@@ -8,12 +8,14 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <catch2/catch.hpp>
 
 #include "cli_support.hpp"
 #include "engine/checkpoint.hpp"
 #include "engine/random_streams.hpp"
 #include "engine/run_setup.hpp"
+#include "engine/version.hpp"
 #include "lognormal_evaluator.hpp"
 
 using namespace servolife;
@@ -169,8 +171,8 @@ TEST_CASE("checkpoint files: header round-trip, corrupt, truncated and other ver
   CHECK_THROWS_WITH(decode_checkpoint(bytes.substr(0, bytes.size() - 10)),
                     Catch::Contains("truncated"));
   std::string other_version = bytes;
-  other_version[8] = 2;  // the u32 after the 8-byte magic
-  CHECK_THROWS_WITH(decode_checkpoint(other_version), Catch::Contains("version 2"));
+  other_version[8] = 1;  // the u32 after the 8-byte magic: version 1, before sample_revision
+  CHECK_THROWS_WITH(decode_checkpoint(other_version), Catch::Contains("checkpoint version 1"));
   CHECK_THROWS_WITH(decode_checkpoint("not a checkpoint at all"), Catch::Contains("magic"));
 
   RunIdentity other = h.identity;
@@ -179,6 +181,17 @@ TEST_CASE("checkpoint files: header round-trip, corrupt, truncated and other ver
   const auto diffs = identity_differences(h.identity, other);
   REQUIRE(diffs.size() == 2);
   CHECK(diffs[0] == "seed: checkpoint 20240607, this run 20240608");
+  // A checkpoint of a build whose samples differ (another kSampleRevision) is another run.
+  CHECK(h.identity.sample_revision == kSampleRevision);
+  RunIdentity older = h.identity;
+  older.sample_revision = kSampleRevision - 1;
+  const auto revision = identity_differences(older, h.identity);
+  REQUIRE(revision.size() == 1);
+  CHECK_THAT(revision[0], Catch::StartsWith("sample revision") &&
+                              Catch::EndsWith(fmt::format("checkpoint {}, this run {}",
+                                                          kSampleRevision - 1, kSampleRevision)));
+  CHECK(decode_checkpoint(encode_checkpoint(CheckpointHeader{older, h.config, 0}, states[1]))
+            .header.identity.sample_revision == kSampleRevision - 1);
 }
 
 TEST_CASE("a resumed run equals the uninterrupted run bit for bit", "[checkpoint][resume]") {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
+#include "engine/version.hpp"
 #include "regex_support.hpp"
 
 using nlohmann::json;
@@ -58,6 +59,7 @@ TEST_CASE("run --json: the documented summary schema", "[cli]") {
   }
   CHECK(j["samples"] == 2000);
   CHECK(j["config_sha256"].get<std::string>().size() == 64);
+  CHECK(j["sample_revision"] == servolife::kSampleRevision);  // which runs it equals bit for bit
   for (const char* k : {"mean", "sd", "se"}) CHECK(j["life"][k].is_number());
   for (const char* k : {"b1", "b10", "b50"}) {
     CHECK(j["life"][k].contains("lower"));
