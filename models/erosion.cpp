@@ -157,11 +157,14 @@ double erosion_weight_at_log(const ErosionKernel& k, double log_d) {
   if (!(x > 0.0)) return 0.0;  // below the cut-off (St <= 1/4): no impact
   // Beyond the table: the direct formula. Tested on the double, before the cast (a huge x,
   // e.g. from a tiny Rosin-Rammler spread, would make the conversion undefined: UBSan).
-  if (x >= static_cast<double>(k.table.size() - 1))
+  // Signed 64-bit conversions (one instruction each on x86-64; the unsigned ones are several):
+  // the table has 512 points, so every value here is exact either way.
+  if (x >= static_cast<double>(static_cast<std::int64_t>(k.table.size()) - 1))
     return erosion_weight_direct(k, std::exp(log_d));
-  const auto i = static_cast<std::size_t>(x);
+  const auto i = static_cast<std::int64_t>(x);
   const double t = x - static_cast<double>(i);
-  return k.table[i] + t * (k.table[i + 1] - k.table[i]);
+  const double* w = k.table.data() + i;
+  return w[0] + t * (w[1] - w[0]);
 }
 
 double erosion_weight(const ErosionKernel& k, double d) {
