@@ -30,7 +30,7 @@ double stratum_reduced_log_quantile(std::uint32_t k, std::uint32_t n, double xi)
 class StratifiedReducedLogQuantile {
  public:
   static constexpr double kTolerance = 1e-13;  // absolute, in r (so ~kTolerance/n in ln d)
-  static constexpr std::size_t kTerms = 8;     // Chebyshev coefficients per piece
+  static constexpr std::size_t kTerms = 8;     // degree 7: coefficients per piece
 
   explicit StratifiedReducedLogQuantile(std::uint32_t strata);
 

@@ -73,11 +73,16 @@ inline double uniform_open(SampleRng& rng) {
   return word_to_open01((hi << 32) | lo);
 }
 
-// A stratum's jitter strictly inside (0, 1) from one 32-bit output w: (w + 1/2) 2^-32. With
-// N strata, u = (k + U)/N resolves 2^-32/N, far below any size the samples can tell apart.
+// A 32-bit word as a double strictly inside (0, 1): (w + 1/2) 2^-32, in [2^-33, 1 - 2^-33].
+inline double word32_to_open01(std::uint32_t w) {
+  return (static_cast<double>(w) + 0.5) * 0x1p-32;
+}
+
+// A stratum's jitter U from one 32-bit output (the erosion strata): with N strata,
+// u = (k + U)/N resolves 2^-32/N, far below any size the samples can tell apart.
 inline double stratum_jitter(SampleRng& rng) {
   static_assert(sizeof(SampleRng::result_type) == 4);
-  return (static_cast<double>(rng()) + 0.5) * 0x1p-32;
+  return word32_to_open01(rng());
 }
 
 // The jitter U_k of clamping stratum k, u_k = (k + U_k)/N, of a grid sum: from its own

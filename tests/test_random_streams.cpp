@@ -116,6 +116,13 @@ TEST_CASE("uniform_open stays strictly inside (0, 1) at the extreme words", "[ra
   CHECK(word_to_open01(0) == 0x1p-53);
   CHECK(word_to_open01(~std::uint64_t{0}) == 1.0 - 0x1p-53);
   CHECK(word_to_open01(~std::uint64_t{0}) < 1.0);
+  // The one-word stratum jitter: 2^-33 and 1 - 2^-33 at the extremes, and stratum_jitter is
+  // the engine's next word through it (the erosion strata's draws are part of the contract).
+  CHECK(word32_to_open01(0) == 0x1p-33);
+  CHECK(word32_to_open01(~std::uint32_t{0}) == 1.0 - 0x1p-33);
+  SampleRng a = make_rng(1, 2, Stream::erosion_particles);
+  SampleRng b = a;
+  for (int i = 0; i < 100; ++i) CHECK(stratum_jitter(a) == word32_to_open01(b()));
 }
 
 TEST_CASE("adding an uncertain parameter does not shift other draws", "[random][plan]") {
