@@ -76,37 +76,39 @@ BENCHMARK(BM_RosinRammlerMass256);
 // One uq-baseline sample's erosion sizes as the engine draws them: 64 stratified jitters to
 // ln d through the tabulated ln(-ln(1 - u)) (the w(d) table is in ln d); beside it the same
 // sizes with the two logarithms of each evaluated directly.
-void BM_RosinRammlerStrataLogMass64(benchmark::State& state) {
+template <class LogSizes>
+void erosion_log_sizes_64(benchmark::State& state, LogSizes log_sizes) {
   const RosinRammler rr{44e-6, 1.52};
-  const StratifiedReducedLogQuantile table(64);
   std::vector<double> jitter(64);
-  for (std::size_t k = 0; k < jitter.size(); ++k)
+  for (std::size_t k = 0; k < jitter.size(); ++k) {
     jitter[k] = std::fmod(0.37 + 0.61 * static_cast<double>(k), 1.0);
+  }
   std::vector<double> log_d(jitter.size());
   for (auto _ : state) {
-    stratified_mass_log_quantiles(rr, table, jitter, log_d);
+    log_sizes(rr, jitter, log_d);
     benchmark::DoNotOptimize(log_d.data());
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * 64);
 }
+
+void BM_RosinRammlerStrataLogMass64(benchmark::State& state) {
+  const StratifiedReducedLogQuantile table(64);
+  erosion_log_sizes_64(state, [&](const RosinRammler& rr, const std::vector<double>& jitter,
+                                  std::vector<double>& log_d) {
+    stratified_mass_log_quantiles(rr, table, jitter, log_d);
+  });
+}
 BENCHMARK(BM_RosinRammlerStrataLogMass64);
 
 void BM_RosinRammlerDirectLogMass64(benchmark::State& state) {
-  const RosinRammler rr{44e-6, 1.52};
-  std::vector<double> jitter(64);
-  for (std::size_t k = 0; k < jitter.size(); ++k)
-    jitter[k] = std::fmod(0.37 + 0.61 * static_cast<double>(k), 1.0);
-  std::vector<double> log_d(jitter.size());
-  const double log_mean = std::log(rr.mean_diameter);
-  for (auto _ : state) {
+  erosion_log_sizes_64(state, [](const RosinRammler& rr, const std::vector<double>& jitter,
+                                 std::vector<double>& log_d) {
+    const double log_mean = std::log(rr.mean_diameter);
     for (std::uint32_t k = 0; k < 64; ++k) {
       log_d[k] = log_mean + stratum_reduced_log_quantile(k, 64, jitter[k]) / rr.spread;
     }
-    benchmark::DoNotOptimize(log_d.data());
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * 64);
+  });
 }
 BENCHMARK(BM_RosinRammlerDirectLogMass64);
 

@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 // Boost 1.74's pchip.hpp calls unqualified isnan without including its declaration.
 #include <boost/math/special_functions/fpclassify.hpp>
@@ -21,7 +22,6 @@ namespace servolife {
 
 struct GainCurveInterpolant {
   boost::math::interpolators::pchip<std::vector<double>> pchip;
-  std::vector<double> slope;  // the PCHIP's derivative at each point (its Hermite slopes)
 };
 
 namespace {
@@ -41,37 +41,21 @@ double decreasing_root(F f, double lo, double hi) {
   return 0.5 * (r.first + r.second);
 }
 
-// The Le in [x_i, x_i+1] where the PCHIP equals kp_crit (kp_i > kp_crit >= kp_i+1): Newton on
-// the segment's cubic Hermite polynomial (Boost's formula, with its slopes) from the secant
-// point, kept inside a shrinking bracket (a step that leaves it bisects), to a step below
-// 2^-50 of the segment. The cubic is monotone, so Newton converges quadratically: 3-5
-// polynomial evaluations against TOMS 748's ~12 evaluations of the interpolant.
-double hermite_segment_root(const PilotGainModel& m, std::size_t i, double kp_crit) {
+// The Le in [x_i, x_i+1] where the PCHIP equals kp_crit (kp_i > kp_crit >= kp_i+1): Boost's
+// bracketed Newton on the interpolant and its derivative, from the secant point. The PCHIP is
+// monotone on the segment, so Newton converges quadratically: 3-5 evaluations against
+// TOMS 748's ~12.
+double segment_root(const PilotGainModel& m, std::size_t i, double kp_crit) {
+  const auto& pchip = m.interpolant->pchip;
   const double x0 = m.erosion_length[i], x1 = m.erosion_length[i + 1];
   const double y0 = m.kp[i], y1 = m.kp[i + 1];
-  const double s0 = m.interpolant->slope[i], s1 = m.interpolant->slope[i + 1];
-  const double dx = x1 - x0;
-  const auto value = [&](double t) {  // as boost's cubic_hermite_detail::operator()
-    return (1 - t) * (1 - t) * (y0 * (1 + 2 * t) + s0 * (t * dx)) +
-           t * t * (y1 * (3 - 2 * t) + dx * s1 * (t - 1));
-  };
-  const auto derivative = [&](double t) {  // d/dt of value
-    return 6 * t * (1 - t) * (y1 - y0) + dx * ((1 - t) * (1 - 3 * t) * s0 + t * (3 * t - 2) * s1);
-  };
-  double lo = 0.0, hi = 1.0;
-  double t = (y0 - kp_crit) / (y0 - y1);  // the secant's point, in [0, 1]
-  for (int iter = 0; iter < 100; ++iter) {
-    const double f = value(t) - kp_crit;
-    if (f == 0.0) break;
-    (f > 0.0 ? lo : hi) = t;  // decreasing: f > 0 left of the root
-    const double d = derivative(t);
-    double next = d < 0.0 ? t - f / d : 0.5 * (lo + hi);
-    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    const bool done = std::abs(next - t) <= 0x1p-50;
-    t = next;
-    if (done) break;
-  }
-  return x0 + t * dx;
+  const double guess = x0 + (x1 - x0) * (y0 - kp_crit) / (y0 - y1);  // the secant's point
+  std::uintmax_t iters = 100;
+  return boost::math::tools::newton_raphson_iterate(
+      [&](double le) {
+        return std::pair{pchip(le) - kp_crit, pchip.prime(le)};
+      },
+      guess, x0, x1, std::numeric_limits<double>::digits - 3, iters);
 }
 
 // Slope of the curve beyond its last point: the last secant (PCHIP's right-end derivative).
@@ -185,10 +169,8 @@ PilotGainModel make_curve_gain(std::vector<double> le, std::vector<double> kp) {
   m.kp = kp;
   if (le.size() >= 4) {
     // PCHIP keeps monotone data monotone; end derivatives = the end secants (Boost default).
-    GainCurveInterpolant c{
-        boost::math::interpolators::pchip<std::vector<double>>(std::move(le), std::move(kp)), {}};
-    for (const double x : m.erosion_length) c.slope.push_back(c.pchip.prime(x));
-    m.interpolant = std::make_shared<const GainCurveInterpolant>(std::move(c));
+    m.interpolant = std::make_shared<const GainCurveInterpolant>(GainCurveInterpolant{
+        boost::math::interpolators::pchip<std::vector<double>>(std::move(le), std::move(kp))});
   }
   return m;
 }
@@ -229,7 +211,7 @@ double critical_erosion_length(const PilotGainModel& m, double kp_crit) {
   }
   std::size_t i = 1;
   while (m.kp[i] > kp_crit) ++i;  // kp[i-1] > kp_crit >= kp[i]
-  if (m.interpolant) return hermite_segment_root(m, i - 1, kp_crit);
+  if (m.interpolant) return segment_root(m, i - 1, kp_crit);
   return decreasing_root(f, x[i - 1], x[i]);
 }
 

@@ -265,7 +265,10 @@ TEST_CASE("the counting operator new sees allocations", "[allocations]") {
 }
 
 TEST_CASE("the counting malloc sees every library's allocations", "[allocations]") {
-  if (!SERVOLIFE_COUNT_MALLOC) return;  // sanitizer build: malloc belongs to its runtime
+  if (!SERVOLIFE_COUNT_MALLOC) {  // sanitizer build: malloc belongs to its runtime
+    WARN("malloc is not replaced in a sanitizer build: only operator new is counted");
+    return;
+  }
   const Counts before = counts();
   void* p = std::malloc(24);
   void* q = std::realloc(p, 4096);

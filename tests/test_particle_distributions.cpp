@@ -115,7 +115,8 @@ TEST_CASE("RR tabulated strata agree with the direct reduced log quantile", "[rr
     INFO("N " << n << ", pieces " << table.pieces());
     CHECK(worst <= 2e-13);
   }
-  // N = 64 (uq-baseline): the strata next to the ends need the most pieces, the middle one.
+  // N = 64 (uq-baseline): 110 pieces when built (measured; most of them in the strata next to
+  // the ends, where r is steepest); the header promises a table of a few kB: under 200.
   CHECK(StratifiedReducedLogQuantile(64).pieces() < 200);
 }
 

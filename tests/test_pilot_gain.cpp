@@ -129,13 +129,13 @@ TEST_CASE("Table 3 curve: through the points, monotone, inverse gives the length
   CHECK(critical_erosion_length(m, 6.5e10) == 0.0);
 }
 
-TEST_CASE("the PCHIP inverse (Newton on the segment's cubic) agrees with TOMS 748",
+TEST_CASE("the PCHIP inverse (bracketed Newton on the segment) agrees with TOMS 748",
           "[pilot_gain]") {
-  // critical_erosion_length inverts a PCHIP segment by safeguarded Newton on its Hermite
-  // cubic; the independent method is Boost's TOMS 748 on the forward pilot_gain to 2^-52 of
-  // the segment. A 5-point curve with unequal steps (so the slopes differ per segment), and
-  // the Table 3 curve, at 2,000 targets each across kp(0) > kp > kp_last, including the
-  // knots' own values.
+  // critical_erosion_length inverts a PCHIP segment by Boost's bracketed Newton on the
+  // interpolant and its derivative; the independent method is Boost's TOMS 748 on the forward
+  // pilot_gain to 2^-52 of the segment. A 5-point curve with unequal steps (so the slopes differ
+  // per segment), and the Table 3 curve, at 2,000 targets each across kp(0) > kp > kp_last,
+  // including the knots' own values.
   for (const auto& [le, kp] :
        {std::pair{kTable3Le, kTable3Kp},
         std::pair{std::vector<double>{0.0, 0.01 * kMm, 0.035 * kMm, 0.04 * kMm, 0.09 * kMm},
