@@ -57,6 +57,7 @@ SobolTarget make_target(const SobolOptions& o, SobolSettings& s) {
     const AnalyticConfig& a = *t.analytic;
     t.model = a.kind == AnalyticKind::ishigami ? "ishigami" : "linear";
     t.sha256 = a.sha256;
+    s.config_sha256 = a.sha256;
     for (const auto& in : a.inputs) t.inputs.push_back({in.name, "-", describe(in.distribution)});
     t.exact = exact_indices(a);
     t.analytic_evaluator = std::make_unique<AnalyticEvaluator>(a);
@@ -75,6 +76,7 @@ SobolTarget make_target(const SobolOptions& o, SobolSettings& s) {
   const Config c = load_config_string(text, o.config);
   check_study_output_dir(o.out);  // before the first run
   t.sha256 = c.sha256;
+  s.config_sha256 = c.sha256;
   t.life = prepare_run(c, {std::nullopt, o.seed, o.threads, std::nullopt});
   for (const auto& in : t.life->inputs) {
     t.inputs.push_back({std::string(in.definition->path), std::string(in.definition->unit),

@@ -2,8 +2,11 @@
 
 #include <mpi.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <condition_variable>
+#include <cstring>
 #include <deque>
 #include <exception>
 #include <map>
@@ -22,6 +25,7 @@
 #include "engine/life_evaluator.hpp"
 #include "engine/mpi_session.hpp"
 #include "engine/run_sink.hpp"
+#include "engine/version.hpp"
 
 namespace servolife {
 
@@ -138,15 +142,51 @@ struct PendingBatch {
   BatchSummary summary;
 };
 
-// What every rank must agree on before sampling; checked on the workers.
+// What every rank must agree on before sampling; checked on the workers. Fixed-size, sent
+// as bytes (one binary of one build on every rank is what makes the layout agree; the
+// sample revision and config digest catch the ranks that run another build or read another
+// config file).
 struct StartInfo {
   std::uint64_t seed, batch_size, samples, first_batch, dimensions;
+  std::uint32_t sample_revision;
+  std::array<char, 64> config_sha256;  // hex, '\0'-padded (all '\0': not given)
   std::uint8_t send_results;
 };
 
 StartInfo start_info(const RunSettings& s, const SamplingPlan& plan, std::uint64_t first_batch) {
-  return {s.seed,      s.batch_size,      s.stopping.samples,
-          first_batch, plan.dimensions(), static_cast<std::uint8_t>(s.on_sample ? 1 : 0)};
+  StartInfo info{};
+  info.seed = s.seed;
+  info.batch_size = s.batch_size;
+  info.samples = s.stopping.samples;
+  info.first_batch = first_batch;
+  info.dimensions = plan.dimensions();
+  info.sample_revision = kSampleRevision;
+  s.config_sha256.copy(info.config_sha256.data(),
+                       std::min(s.config_sha256.size(), info.config_sha256.size()));
+  info.send_results = s.on_sample ? 1 : 0;
+  return info;
+}
+
+std::string sha_text(const std::array<char, 64>& sha) {
+  const std::string text(sha.data(), strnlen(sha.data(), sha.size()));
+  return text.empty() ? "(none)" : text.substr(0, 12);
+}
+
+// "seed: rank 0 7, this rank 8; ..." for each field on which this rank differs from rank 0.
+std::string start_differences(const StartInfo& root, const StartInfo& mine) {
+  std::string out;
+  auto field = [&](const char* name, const auto& a, const auto& b) {
+    if (a == b) return;
+    out += fmt::format("{}{}: rank 0 {}, this rank {}", out.empty() ? "" : "; ", name, a, b);
+  };
+  field("config SHA-256", sha_text(root.config_sha256), sha_text(mine.config_sha256));
+  field("sample revision (build)", root.sample_revision, mine.sample_revision);
+  field("seed", root.seed, mine.seed);
+  field("samples", root.samples, mine.samples);
+  field("batch size", root.batch_size, mine.batch_size);
+  field("resume point (batches)", root.first_batch, mine.first_batch);
+  field("plan dimensions", root.dimensions, mine.dimensions);
+  return out;
 }
 
 // ---- worker ranks ----------------------------------------------------------------------
@@ -472,10 +512,15 @@ RunResult run_samples_distributed(const RunSettings& settings, const BatchEvalua
   StartInfo mine = start_info(settings, plan, first_batch);
   StartInfo root = mine;
   MPI_Bcast(&root, sizeof(StartInfo), MPI_BYTE, 0, MPI_COMM_WORLD);
-  if (rank != 0 && (root.seed != mine.seed || root.batch_size != mine.batch_size ||
-                    root.samples != mine.samples || root.first_batch != mine.first_batch ||
-                    root.dimensions != mine.dimensions)) {
-    mpi_abort("the ranks disagree on the run (seed, batch size, samples, resume point or plan)", 2);
+  if (rank != 0) {
+    const std::string differences = start_differences(root, mine);
+    if (!differences.empty()) {
+      mpi_abort(("the ranks disagree on the run (every rank must run the same build on the same "
+                 "config and options): " +
+                 differences)
+                    .c_str(),
+                2);
+    }
   }
   const int window = 4 * limit.threads() + limit.threads();  // tokens + one batch a thread
   std::vector<int> windows(static_cast<std::size_t>(mpi_ranks()));

@@ -17,6 +17,7 @@
 #include <optional>
 #include <span>
 #include <stdexcept>
+#include <string>
 #include <typeinfo>
 #include <vector>
 
@@ -90,6 +91,9 @@ struct RunSettings {
   std::function<void(std::uint64_t index, const SampleResult& result)> on_sample;
   double trace_confidence = 0.90;  // level of the trace's intervals
   double trace_growth = 1.25;      // trace points at sample counts growing by this factor
+  // SHA-256 (hex) of the config text the samples come from: the ranks of an MPI job must
+  // agree on it (run_samples_distributed); empty: not checked. Not used otherwise.
+  std::string config_sha256;
   // Resume: start after resume->batches batches with its state (same seed, plan, batch size,
   // stopping rule and accumulator settings as the run that saved it; the caller checks).
   const PipelineState* resume = nullptr;

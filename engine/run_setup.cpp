@@ -83,6 +83,7 @@ PreparedRun prepare_run(const Config& c, const RunOverrides& o) {
   s.exact_storage_cap = run.mc.exact_storage_cap;
   if (run.mc.stopping.wall_time_limit > 0.0) s.wall_time_limit_s = run.mc.stopping.wall_time_limit;
   s.trace_confidence = run.mc.confidence;
+  s.config_sha256 = c.sha256;
 
   RunMetadata& m = run.meta;
   m.config = c.source;

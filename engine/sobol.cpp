@@ -160,6 +160,7 @@ std::vector<double> run_design(const BatchEvaluator& model, const SobolSettings&
   rs.stopping = StoppingRule::fixed(design.rows());
   rs.horizon = s.horizon;
   rs.trace_confidence = s.confidence;
+  rs.config_sha256 = s.config_sha256;
   // In index order from the serial stage, after the accumulator applied the horizon.
   rs.on_sample = [&f, &s](std::uint64_t k, const SampleResult& r) {
     f[k] = r.life + s.output_offset;

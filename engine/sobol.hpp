@@ -37,6 +37,7 @@
 #include <limits>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -60,6 +61,7 @@ struct SobolSettings {
   double confidence = 0.90;  // of the bootstrap intervals
   double horizon = std::numeric_limits<double>::infinity();
   double output_offset = 0.0;  // y = SampleResult.life + offset (analytic models)
+  std::string config_sha256;   // RunSettings::config_sha256 (the MPI ranks agree on it)
 };
 
 // The Saltelli rows as a BatchEvaluator of 0 plan dimensions (its points come from the A|B

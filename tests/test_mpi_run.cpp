@@ -226,3 +226,28 @@ TEST_CASE("an input error one rank alone finds ends the whole job with exit 2, n
   fs::remove(file);
   fs::remove(err);
 }
+
+TEST_CASE("ranks that read another config or options are refused by name with exit 2", "[mpi]") {
+  // MPMD: rank 0 and rank 1 are given different command lines, as a node with a stale copy
+  // of the config (or another build) would run. Each field that differs is named.
+  const fs::path other = temp_path("mpi_other_config.toml");
+  fs::copy_file(bad_config("Bv = 60.0 ", "Bv = 61.0 ", kUq), other,
+                fs::copy_options::overwrite_existing);
+  const fs::path err = temp_path("mpi_disagree_stderr.txt");
+  const std::string tail = " 2>" + err.string() + " >/dev/null";
+  const std::string timeout = "timeout 60 ";
+  const std::string args = " --samples 2000";
+  const std::string rank1 = " : -np 1 " + kBinary + " run ";
+  CHECK(shell(timeout + mpirun(1) + " run " + kUq + args + rank1 + other.string() + args + tail) ==
+        2);
+  const std::string text = read_file(err);
+  CHECK_THAT(text, Catch::Contains("rank 1: the ranks disagree on the run"));
+  CHECK_THAT(text, Catch::Contains("config SHA-256: rank 0 "));
+  CHECK_THAT(text, !Catch::Contains("seed:"));
+  CHECK(shell(timeout + mpirun(1) + " run " + kUq + args + rank1 + kUq + args + " --seed 8" +
+              tail) == 2);
+  CHECK_THAT(read_file(err), Catch::Contains("seed: rank 0 20261214, this rank 8"));
+  CHECK_THAT(read_file(err), !Catch::Contains("config SHA-256:"));
+  fs::remove(other);
+  fs::remove(err);
+}
