@@ -1,7 +1,10 @@
 // host_scaling [THREADS] [REPEATS]: the machine's own speed-up from 1 to THREADS threads
 // (default 2) on work with no memory traffic and nothing shared: each thread sums glibc cos
-// over its own arguments (the call the clamping moments make most), the same amount per
-// thread, so a perfect machine takes the same wall time at 1 and at THREADS threads. Each
+// (the call the clamping moments make most) over the same arguments into its own result, so
+// every thread does exactly the 1-thread run's work and a perfect machine takes the same wall
+// time at 1 and at THREADS threads. (The same arguments matter: glibc's cos costs ~15 % more
+// on [4, 8) rad than on [0, 4), so giving each thread its own range would bound the speed-up
+// at ~1.75x on a perfect machine; the first version of this program did.) Each
 // repetition (default 10) times 1 thread, then THREADS, back to back, and prints their ratio
 // scaled to a speed-up; the median and range follow. Compare with `servolife bench`'s
 // speed-up: a pipeline cannot scale better than this. Reported in the README, never asserted.
@@ -15,9 +18,9 @@
 
 namespace {
 
-double cos_sum(long n, long offset) {
+double cos_sum(long n) {
   double s = 0.0;
-  for (long i = 0; i < n; ++i) s += std::cos(1e-7 * static_cast<double>(i + offset));
+  for (long i = 0; i < n; ++i) s += std::cos(1e-7 * static_cast<double>(i));
   return s;
 }
 
@@ -26,7 +29,7 @@ double wall_seconds(int threads, long n) {
   std::vector<std::thread> pool;
   const auto t0 = std::chrono::steady_clock::now();
   for (int t = 0; t < threads; ++t) {
-    pool.emplace_back([&sums, t, n] { sums[static_cast<std::size_t>(t)] = cos_sum(n, t * n); });
+    pool.emplace_back([&sums, t, n] { sums[static_cast<std::size_t>(t)] = cos_sum(n); });
   }
   for (std::thread& th : pool) th.join();
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
