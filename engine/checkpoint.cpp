@@ -77,6 +77,13 @@ StoppingRule read_rule(ByteReader& r) {
   return s;
 }
 
+std::string describe_rule(const StoppingRule& s) {
+  return fmt::format("{} (samples {}, min {}, target {}, confidence {})", to_string(s.criterion),
+                     s.samples, s.min_samples, s.target, s.confidence);
+}
+
+}  // namespace
+
 void write_identity(ByteWriter& w, const RunIdentity& id) {
   w.put_string(id.config_sha256);
   w.put(id.seed);
@@ -113,17 +120,10 @@ RunIdentity read_identity(ByteReader& r) {
   return id;
 }
 
-std::string describe_rule(const StoppingRule& s) {
-  return fmt::format("{} (samples {}, min {}, target {}, confidence {})", to_string(s.criterion),
-                     s.samples, s.min_samples, s.target, s.confidence);
-}
-
-}  // namespace
-
-RunIdentity run_identity(std::string_view config_sha256, std::string_view plan,
-                         std::uint64_t requested_samples, const RunSettings& s) {
+RunIdentity run_identity(std::string_view plan, std::uint64_t requested_samples,
+                         const RunSettings& s) {
   RunIdentity id;
-  id.config_sha256 = std::string(config_sha256);
+  id.config_sha256 = s.config_sha256;
   id.seed = s.seed;
   id.plan = std::string(plan);
   id.requested_samples = requested_samples;
@@ -138,10 +138,11 @@ RunIdentity run_identity(std::string_view config_sha256, std::string_view plan,
   return id;
 }
 
-std::vector<std::string> identity_differences(const RunIdentity& a, const RunIdentity& b) {
+std::vector<std::string> identity_differences(const RunIdentity& a, const RunIdentity& b,
+                                              std::string_view a_name, std::string_view b_name) {
   std::vector<std::string> out;
-  auto diff = [&out](std::string_view what, const auto& x, const auto& y) {
-    if (!(x == y)) out.push_back(fmt::format("{}: checkpoint {}, this run {}", what, x, y));
+  auto diff = [&](std::string_view what, const auto& x, const auto& y) {
+    if (!(x == y)) out.push_back(fmt::format("{}: {} {}, {} {}", what, a_name, x, b_name, y));
   };
   diff("config SHA-256", a.config_sha256, b.config_sha256);
   diff("seed", a.seed, b.seed);

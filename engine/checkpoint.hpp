@@ -41,11 +41,18 @@ struct RunIdentity {
   bool operator==(const RunIdentity&) const = default;
 };
 
-RunIdentity run_identity(std::string_view config_sha256, std::string_view plan,
-                         std::uint64_t requested_samples, const RunSettings& s);
+// The identity of a run of settings `s` (its config SHA-256 from s.config_sha256, the
+// build's sample revision).
+RunIdentity run_identity(std::string_view plan, std::uint64_t requested_samples,
+                         const RunSettings& s);
 
-// "seed: checkpoint 7, this run 8" for each field that differs (empty: the same run).
-std::vector<std::string> identity_differences(const RunIdentity& saved, const RunIdentity& now);
+// "seed: checkpoint 7, this run 8" for each field that differs (empty: the same run); the
+// two sides named `a_name` and `b_name` (an MPI rank's check: "rank 0", "this rank").
+std::vector<std::string> identity_differences(const RunIdentity& a, const RunIdentity& b,
+                                              std::string_view a_name = "checkpoint",
+                                              std::string_view b_name = "this run");
+void write_identity(ByteWriter& w, const RunIdentity& id);
+RunIdentity read_identity(ByteReader& r);
 
 // What a checkpoint says besides the state.
 struct CheckpointHeader {

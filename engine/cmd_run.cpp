@@ -94,7 +94,7 @@ void run_monte_carlo(RunOptions o) {
   if (root) check_output_dir(o.out);
   PreparedRun run = prepare_run(c, {o.samples, o.seed, o.threads, o.plan});
   const RunIdentity identity =
-      run_identity(c.sha256, run.meta.plan, run.meta.requested_samples, run.settings);
+      run_identity(run.meta.plan, run.meta.requested_samples, run.settings);
   if (ck) {
     check_same_run(*ck, identity, o.resume);
     run.meta.config = ck->header.config;  // as the run that started reported it

@@ -3,10 +3,8 @@
 #include <mpi.h>
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <condition_variable>
-#include <cstring>
 #include <deque>
 #include <exception>
 #include <map>
@@ -25,7 +23,6 @@
 #include "engine/life_evaluator.hpp"
 #include "engine/mpi_session.hpp"
 #include "engine/run_sink.hpp"
-#include "engine/version.hpp"
 
 namespace servolife {
 
@@ -142,51 +139,57 @@ struct PendingBatch {
   BatchSummary summary;
 };
 
-// What every rank must agree on before sampling; checked on the workers. Fixed-size, sent
-// as bytes (one binary of one build on every rank is what makes the layout agree; the
-// sample revision and config digest catch the ranks that run another build or read another
-// config file).
+// Rank 0's bytes to every rank: `bytes` is rank 0's on entry there, the same on exit elsewhere.
+void broadcast_from_root(std::string& bytes) {
+  std::uint64_t size = bytes.size();
+  MPI_Bcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+  bytes.resize(size);
+  MPI_Bcast(bytes.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD);
+}
+
+// What every rank must agree on before sampling, checked on the workers: the run's identity
+// as a checkpoint records it (engine/checkpoint.hpp: config SHA-256, the build's sample
+// revision, seed, plan, samples, stopping rule, batch size, accumulator settings), so that a
+// rank that read another copy of the config, runs another build or got other options is
+// refused by name, and the resume point. `send_results` is rank 0's word to the workers.
 struct StartInfo {
-  std::uint64_t seed, batch_size, samples, first_batch, dimensions;
-  std::uint32_t sample_revision;
-  std::array<char, 64> config_sha256;  // hex, '\0'-padded (all '\0': not given)
-  std::uint8_t send_results;
+  RunIdentity identity;
+  std::uint64_t first_batch = 0;
+  bool send_results = false;
 };
 
 StartInfo start_info(const RunSettings& s, const SamplingPlan& plan, std::uint64_t first_batch) {
-  StartInfo info{};
-  info.seed = s.seed;
-  info.batch_size = s.batch_size;
-  info.samples = s.stopping.samples;
-  info.first_batch = first_batch;
-  info.dimensions = plan.dimensions();
-  info.sample_revision = kSampleRevision;
-  s.config_sha256.copy(info.config_sha256.data(),
-                       std::min(s.config_sha256.size(), info.config_sha256.size()));
-  info.send_results = s.on_sample ? 1 : 0;
-  return info;
+  return {run_identity(to_string(plan.kind()), s.stopping.samples, s), first_batch,
+          static_cast<bool>(s.on_sample)};
 }
 
-std::string sha_text(const std::array<char, 64>& sha) {
-  const std::string text(sha.data(), strnlen(sha.data(), sha.size()));
-  return text.empty() ? "(none)" : text.substr(0, 12);
+// Rank 0's StartInfo on every rank.
+StartInfo broadcast_start(const StartInfo& mine) {
+  ByteWriter w;
+  write_identity(w, mine.identity);
+  w.put(mine.first_batch);
+  w.put_bool(mine.send_results);
+  std::string bytes = w.take();
+  broadcast_from_root(bytes);
+  ByteReader r(bytes);
+  StartInfo root;
+  root.identity = read_identity(r);
+  root.first_batch = r.get<std::uint64_t>();
+  root.send_results = r.get_bool();
+  return root;
 }
 
 // "seed: rank 0 7, this rank 8; ..." for each field on which this rank differs from rank 0.
 std::string start_differences(const StartInfo& root, const StartInfo& mine) {
-  std::string out;
-  auto field = [&](const char* name, const auto& a, const auto& b) {
-    if (a == b) return;
-    out += fmt::format("{}{}: rank 0 {}, this rank {}", out.empty() ? "" : "; ", name, a, b);
-  };
-  field("config SHA-256", sha_text(root.config_sha256), sha_text(mine.config_sha256));
-  field("sample revision (build)", root.sample_revision, mine.sample_revision);
-  field("seed", root.seed, mine.seed);
-  field("samples", root.samples, mine.samples);
-  field("batch size", root.batch_size, mine.batch_size);
-  field("resume point (batches)", root.first_batch, mine.first_batch);
-  field("plan dimensions", root.dimensions, mine.dimensions);
-  return out;
+  std::vector<std::string> diffs =
+      identity_differences(root.identity, mine.identity, "rank 0", "this rank");
+  if (root.first_batch != mine.first_batch) {
+    diffs.push_back(fmt::format("resume point (batches): rank 0 {}, this rank {}", root.first_batch,
+                                mine.first_batch));
+  }
+  std::string text;
+  for (const std::string& d : diffs) text += (text.empty() ? "" : "; ") + d;
+  return text;
 }
 
 // ---- worker ranks ----------------------------------------------------------------------
@@ -488,10 +491,7 @@ RunResult broadcast_result(const RunResult* root_result) {
     write_result(w, *root_result);
     bytes = w.take();
   }
-  std::uint64_t size = bytes.size();
-  MPI_Bcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
-  bytes.resize(size);
-  MPI_Bcast(bytes.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD);
+  broadcast_from_root(bytes);
   if (root_result) return *root_result;
   ByteReader r(bytes);
   return read_result(r);
@@ -509,9 +509,8 @@ RunResult run_samples_distributed(const RunSettings& settings, const BatchEvalua
 
   // Every rank: the same run? And how many batches each worker keeps in flight.
   const std::uint64_t first_batch = settings.resume ? settings.resume->batches : 0;
-  StartInfo mine = start_info(settings, plan, first_batch);
-  StartInfo root = mine;
-  MPI_Bcast(&root, sizeof(StartInfo), MPI_BYTE, 0, MPI_COMM_WORLD);
+  const StartInfo mine = start_info(settings, plan, first_batch);
+  const StartInfo root = broadcast_start(mine);
   if (rank != 0) {
     const std::string differences = start_differences(root, mine);
     if (!differences.empty()) {
@@ -530,7 +529,7 @@ RunResult run_samples_distributed(const RunSettings& settings, const BatchEvalua
   MPI_Reduce(&my_threads, &total_threads, 1, MPI_INT, MPI_SUM, 0, MPI_COMM_WORLD);
 
   if (rank != 0) {
-    run_worker(settings, evaluator, plan, limit.threads(), root.send_results != 0);
+    run_worker(settings, evaluator, plan, limit.threads(), root.send_results);
     return broadcast_result(nullptr);
   }
   RunResult result = run_root(settings, evaluator, plan, progress, limit.threads(), windows);

@@ -155,7 +155,10 @@ TEST_CASE("checkpoint files: header round-trip, corrupt, truncated and other ver
   CHECK(states[0].accumulator.count() == 2048);
   CHECK(states[1].accumulator.count() == 4096);
   CheckpointHeader h;
-  h.identity = run_identity("abc", "latin_hypercube", 6000, settings(StoppingRule::fixed(6000), 2));
+  RunSettings identity_settings = settings(StoppingRule::fixed(6000), 2);
+  identity_settings.config_sha256 = "abc";
+  h.identity = run_identity("latin_hypercube", 6000, identity_settings);
+  CHECK(h.identity.config_sha256 == "abc");
   h.config = "configs/x.toml";
   h.samples_csv_bytes = 12345;
   const std::string bytes = encode_checkpoint(h, states[1]);
@@ -263,9 +266,8 @@ TEST_CASE("run --resume refuses corrupt checkpoints and other runs (exit 2)", "[
   s.on_checkpoint = [&states](const PipelineState& st) { states.push_back(st); };
   (void)run_samples(s, *prep.evaluator, *prep.plan);
   REQUIRE_FALSE(states.empty());
-  const CheckpointHeader h{
-      run_identity(c.sha256, prep.meta.plan, prep.meta.requested_samples, prep.settings),
-      servolife::test::kBaseline, 0};
+  const CheckpointHeader h{run_identity(prep.meta.plan, prep.meta.requested_samples, prep.settings),
+                           servolife::test::kBaseline, 0};
   const std::string good = encode_checkpoint(h, states[0]);
 
   std::string corrupt = good;

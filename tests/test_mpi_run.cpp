@@ -229,7 +229,8 @@ TEST_CASE("an input error one rank alone finds ends the whole job with exit 2, n
 
 TEST_CASE("ranks that read another config or options are refused by name with exit 2", "[mpi]") {
   // MPMD: rank 0 and rank 1 are given different command lines, as a node with a stale copy
-  // of the config (or another build) would run. Each field that differs is named.
+  // of the config (or another build) would run. Each field that differs is named, as the
+  // checkpoint's resume check names them (engine/checkpoint.hpp's RunIdentity).
   const fs::path other = temp_path("mpi_other_config.toml");
   fs::copy_file(bad_config("Bv = 60.0 ", "Bv = 61.0 ", kUq), other,
                 fs::copy_options::overwrite_existing);
@@ -248,6 +249,12 @@ TEST_CASE("ranks that read another config or options are refused by name with ex
               tail) == 2);
   CHECK_THAT(read_file(err), Catch::Contains("seed: rank 0 20261214, this rank 8"));
   CHECK_THAT(read_file(err), !Catch::Contains("config SHA-256:"));
+  // Another plan with as many dimensions (uq-baseline's is lhs): the rank would fill its
+  // batches from Monte-Carlo points; the dimension count alone could not tell.
+  CHECK(shell(timeout + mpirun(1) + " run " + kUq + args + rank1 + kUq + args + " --plan mc" +
+              tail) == 2);
+  CHECK_THAT(read_file(err),
+             Catch::Contains("plan: rank 0 latin_hypercube, this rank monte_carlo"));
   fs::remove(other);
   fs::remove(err);
 }
