@@ -1,6 +1,7 @@
 #include "distributions/rosin_rammler_strata.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <numbers>

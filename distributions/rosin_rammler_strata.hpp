@@ -4,7 +4,6 @@
 // depend on the distribution's parameters. For the stratified fractions u = (k + xi)/N of N
 // strata, r is tabulated once per N as a function of the jitter xi in each stratum, so that a
 // sampled size costs a short polynomial instead of two logarithms.
-#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>

@@ -135,7 +135,7 @@ TEST_CASE("RR stratified ln-quantiles: ln dbar + r/n, in place or not", "[rr]") 
     const double rounding = 64.0 * eps / ((1.0 - u) * -std::log1p(-u));
     CHECK(log_d[k] == Approx(std::log(mass_quantile(kPaperRR, u)))
                           .epsilon(0)
-                          .margin((2e-13 + rounding) / 1.52 + 1e-14));
+                          .margin((2e-13 + rounding) / kPaperRR.spread + 1e-14));
   }
   std::vector<double> in_place = jitter;
   stratified_mass_log_quantiles(kPaperRR, table, in_place, in_place);
