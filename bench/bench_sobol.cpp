@@ -19,7 +19,7 @@ AnalyticConfig ishigami() {
   return *read_analytic_config("[analytic]\nmodel = \"ishigami\"\n", "bench.toml");
 }
 
-// N = 2^14 base rows, 5 N rows, no bootstrap; threads = state.range(0).
+// N = 2^14 base rows, 6 N rows (A, B, AB_1..3, BA_W), no bootstrap; threads = state.range(0).
 void BM_SobolIshigamiDesign(benchmark::State& state) {
   const AnalyticEvaluator model(ishigami());
   SobolSettings s;
@@ -28,7 +28,7 @@ void BM_SobolIshigamiDesign(benchmark::State& state) {
   s.threads = static_cast<int>(state.range(0));
   s.output_offset = model.offset();
   for (auto _ : state) benchmark::DoNotOptimize(sobol_analysis(model, s).variance);
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(s.base) * 5);
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(s.base) * 6);
 }
 BENCHMARK(BM_SobolIshigamiDesign)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
@@ -36,7 +36,7 @@ BENCHMARK(BM_SobolIshigamiDesign)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)
 void BM_SaltelliEstimates(benchmark::State& state) {
   constexpr std::size_t d = 14;
   constexpr std::uint64_t n = 1 << 14;
-  std::vector<double> f(n * (d + 2));
+  std::vector<double> f(n * (d + 3));
   SampleRng rng = make_rng(1, 0, Stream::parameters);
   for (double& x : f) x = uniform_open(rng);
   std::vector<std::uint32_t> rows(n);

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "engine/input_error.hpp"
+#include "engine/random_streams.hpp"
 #include "engine/sha256.hpp"
 #include "engine/toml_reader.hpp"
 
@@ -53,6 +54,28 @@ std::vector<AnalyticInput> read_linear_inputs(const TableReader& t) {
   return out;
 }
 
+AnalyticNoise read_noise(const TableReader& t, const std::vector<AnalyticInput>& inputs) {
+  AnalyticNoise n;
+  n.sd = t.number_or("noise_sd", 0.0, "unit of y", Range::non_negative());
+  if (t.has("noise_input") != t.has("noise_slope")) {
+    t.fail(t.has("noise_input") ? "noise_input" : "noise_slope",
+           "noise_input and noise_slope go together (the noise is (noise_sd + noise_slope x) Z)");
+  }
+  if (t.has("noise_input")) {
+    const std::string name = t.text("noise_input");
+    const auto it = std::find_if(inputs.begin(), inputs.end(),
+                                 [&](const AnalyticInput& in) { return in.name == name; });
+    if (it == inputs.end()) {
+      std::string names;
+      for (const auto& in : inputs) names += (names.empty() ? "" : ", ") + in.name;
+      t.fail("noise_input", fmt::format("'{}' is not an input; allowed: {}", name, names));
+    }
+    n.input = static_cast<std::size_t>(it - inputs.begin());
+    n.slope = t.number("noise_slope", "unit of y / unit of x", Range::any());
+  }
+  return n;
+}
+
 double ishigami(double a, double b, std::span<const double> x) {
   const double s1 = std::sin(x[0]);
   const double s2 = std::sin(x[1]);
@@ -80,32 +103,46 @@ std::optional<AnalyticConfig> read_analytic_config(std::string_view text, const 
     c.kind = AnalyticKind::linear;
     c.inputs = read_linear_inputs(*t);
   }
+  c.noise = read_noise(*t, c.inputs);
   if (const auto mc = root.optional_table("monte_carlo")) c.monte_carlo = read_monte_carlo(*mc);
   root.reject_unused();
   return c;
 }
 
 ExactIndices exact_indices(const AnalyticConfig& c) {
-  ExactIndices e;
+  // Partial variances of f: first order V_i and total VT_i.
+  std::vector<double> vi, vt;
+  double vf = 0.0;
   if (c.kind == AnalyticKind::ishigami) {
     const double pi4 = std::pow(kPi, 4);
     const double v1 = 0.5 * std::pow(1.0 + c.b * pi4 / 5.0, 2);  // V1 = (1 + bπ⁴/5)²/2
     const double v2 = c.a * c.a / 8.0;                           // V2 = a²/8
     const double v13 = 8.0 * c.b * c.b * pi4 * pi4 / 225.0;      // V13 = 8b²π⁸/225
-    const double v = v1 + v2 + v13;
-    e.first = {v1 / v, v2 / v, 0.0};
-    e.total = {(v1 + v13) / v, v2 / v, v13 / v};
-    return e;
+    vi = {v1, v2, 0.0};
+    vt = {v1 + v13, v2, v13};
+    vf = v1 + v2 + v13;
+  } else {
+    for (const auto& in : c.inputs) {
+      vi.push_back(in.coefficient * in.coefficient * variance(in.distribution));
+      vf += vi.back();
+    }
+    vt = vi;
   }
-  double sum = 0.0;
-  for (const auto& in : c.inputs)
-    sum += in.coefficient * in.coefficient * variance(in.distribution);
-  for (const auto& in : c.inputs) {
-    const double s =
-        sum > 0.0 ? in.coefficient * in.coefficient * variance(in.distribution) / sum : 0.0;
-    e.first.push_back(s);
-    e.total.push_back(s);
+  // The noise (σ + τ x_k) Z: m = E h, v = Var h.
+  const AnalyticNoise& n = c.noise;
+  const double m = n.sd + (n.input ? n.slope * mean(c.inputs[*n.input].distribution) : 0.0);
+  const double v = n.input ? n.slope * n.slope * variance(c.inputs[*n.input].distribution) : 0.0;
+  const double total = vf + m * m + v;
+  const auto share = [total](double x) { return total > 0.0 ? x / total : 0.0; };
+  ExactIndices e;
+  for (std::size_t i = 0; i < vi.size(); ++i) {
+    const double own = n.input == i ? v : 0.0;
+    e.first.push_back(share(vi[i]));
+    e.total.push_back(share(vt[i] + own));
+    e.fixed_history.push_back(share(vi[i] + own));
   }
+  e.streams_first = share(m * m);
+  e.streams_total = share(m * m + v);
   return e;
 }
 
@@ -120,6 +157,19 @@ AnalyticEvaluator::AnalyticEvaluator(AnalyticConfig config) : config_(std::move(
       offset_ += std::min(lo, hi);
     }
   }
+  // |(σ + τ x_k) Z| <= max |σ + τ x_k| over the box times max |Z| over u in [2^-53, 1 - 2^-53].
+  const AnalyticNoise& n = config_.noise;
+  if (n.active()) {
+    double h = std::abs(n.sd);
+    if (n.input) {
+      const auto& dist = config_.inputs[*n.input].distribution;
+      h = std::max(std::abs(n.sd + n.slope * quantile(dist, kUMin)),
+                   std::abs(n.sd + n.slope * quantile(dist, kUMax)));
+    }
+    const double z =
+        std::max(-quantile(standard_normal_, kUMin), quantile(standard_normal_, kUMax));
+    offset_ -= h * z;
+  }
 }
 
 double AnalyticEvaluator::value(std::span<const double> x) const {
@@ -129,16 +179,22 @@ double AnalyticEvaluator::value(std::span<const double> x) const {
   return y;
 }
 
-void AnalyticEvaluator::evaluate(std::uint64_t /*seed*/, std::uint64_t /*first*/,
-                                 std::span<const double> u, std::span<SampleResult> out,
-                                 BatchScratch& /*scratch*/) const {
+void AnalyticEvaluator::evaluate(std::uint64_t seed, std::uint64_t first, std::span<const double> u,
+                                 std::span<SampleResult> out, BatchScratch& /*scratch*/) const {
   const std::size_t d = config_.inputs.size();
+  const AnalyticNoise& n = config_.noise;
   std::vector<double> x(d);
   for (std::size_t r = 0; r < out.size(); ++r) {
     for (std::size_t i = 0; i < d; ++i)
       x[i] = quantile(config_.inputs[i].distribution, u[r * d + i]);
+    double y = value(x);
+    if (n.active()) {
+      SampleRng rng = make_rng(seed, first + r, Stream::analytic_noise);
+      const double z = quantile(standard_normal_, uniform_open(rng));
+      y += (n.sd + (n.input ? n.slope * x[*n.input] : 0.0)) * z;
+    }
     // y - y_min >= 0 up to rounding of the Ishigami terms; clamp that rounding.
-    out[r] = {std::max(0.0, value(x) - offset_), FailureMode::erosion, false, 0};
+    out[r] = {std::max(0.0, y - offset_), FailureMode::erosion, false, 0};
   }
 }
 

@@ -8,6 +8,13 @@
 //   S3 = 0, ST1 = 0.5576, ST2 = 0.4424, ST3 = 0.2437 at a = 7, b = 0.1).
 // - "linear": y = Σ c_i x_i with independent x_i of any ParameterDistribution; additive, so
 //   S_i = ST_i = c_i² Var(x_i) / Σ c_j² Var(x_j).
+// - Optional intrinsic noise (either model): y = f(x) + (σ + τ x_k) Z, Z standard normal from
+//   make_rng(seed, sample index, Stream::analytic_noise), independent of x: the model's own
+//   randomness W of engine/sobol.hpp. Keys `noise_sd` = σ, `noise_input` = the name of x_k,
+//   `noise_slope` = τ. With h = σ + τ x_k, m = E h = σ + τ E x_k, v = Var h = τ² Var x_k and
+//   V_i, VT_i the partial variances of f: V = Var f + m² + v, S_i = V_i / V,
+//   ST_i = (VT_i + [i = k] v) / V, S_W = m² / V, ST_W = (m² + v) / V, and the fixed-history
+//   index (S_i + S_iW) = (V_i + [i = k] v) / V (E Z = 0, E Z² = 1 remove every cross term).
 //
 // A SampleResult's life must be >= 0, and y may be negative: an analytic evaluator reports
 // life = y - y_min (y_min: the model's minimum over the plan's box, u in [2^-53, 1 - 2^-53]),
@@ -32,6 +39,13 @@ struct AnalyticInput {
   double coefficient = 1.0;  // c_i (linear)
 };
 
+struct AnalyticNoise {
+  double sd = 0.0;                   // σ [unit of y]
+  std::optional<std::size_t> input;  // k: the input scaling the noise
+  double slope = 0.0;                // τ [unit of y / unit of x_k]
+  bool active() const { return sd != 0.0 || slope != 0.0; }
+};
+
 struct AnalyticConfig {
   std::string source;
   std::string sha256;
@@ -39,6 +53,7 @@ struct AnalyticConfig {
   double a = 7.0;  // Ishigami a [-]
   double b = 0.1;  // Ishigami b [-]
   std::vector<AnalyticInput> inputs;
+  AnalyticNoise noise;
   MonteCarloSettings monte_carlo;  // seed, confidence, batch_size (samples/plan unused)
 };
 
@@ -47,10 +62,14 @@ struct AnalyticConfig {
 // Throws InputError.
 std::optional<AnalyticConfig> read_analytic_config(std::string_view text, const std::string& name);
 
-// Exact first-order and total indices, in input order.
+// Exact first-order and total indices, in input order, the fixed-history index S_i + S_iW
+// and the noise's own S_W, ST_W (0 without noise).
 struct ExactIndices {
   std::vector<double> first;
   std::vector<double> total;
+  std::vector<double> fixed_history;
+  double streams_first = 0.0;
+  double streams_total = 0.0;
 };
 ExactIndices exact_indices(const AnalyticConfig& c);
 
@@ -66,6 +85,7 @@ class AnalyticEvaluator final : public BatchEvaluator {
  private:
   AnalyticConfig config_;
   double offset_ = 0.0;
+  ParameterDistribution standard_normal_ = ParameterDistribution::normal(0.0, 1.0);
 };
 
 }  // namespace servolife

@@ -134,6 +134,14 @@ nlohmann::json interval_json(const std::optional<SobolInterval>& i, bool lower) 
   return i ? nlohmann::json(lower ? i->lower : i->upper) : nlohmann::json(nullptr);
 }
 
+// KEY, KEY_lower, KEY_upper of one index into j.
+void put_index(nlohmann::json& j, const std::string& key, const std::optional<double>& v,
+               const std::optional<SobolInterval>& ci) {
+  j[key] = number_or_null(v);
+  j[key + "_lower"] = interval_json(ci, true);
+  j[key + "_upper"] = interval_json(ci, false);
+}
+
 nlohmann::json result_json(const SobolOptions& o, const SobolTarget& t, const SobolSettings& s,
                            const SobolResult& r) {
   nlohmann::json inputs = nlohmann::json::array();
@@ -142,19 +150,24 @@ nlohmann::json result_json(const SobolOptions& o, const SobolTarget& t, const So
     const SobolIndex& x = r.indices[i];
     nlohmann::json j = {{"path", t.inputs[i].name},
                         {"unit", t.inputs[i].unit},
-                        {"distribution", t.inputs[i].distribution},
-                        {"S1", number_or_null(x.first)},
-                        {"S1_lower", interval_json(x.first_ci, true)},
-                        {"S1_upper", interval_json(x.first_ci, false)},
-                        {"ST", number_or_null(x.total)},
-                        {"ST_lower", interval_json(x.total_ci, true)},
-                        {"ST_upper", interval_json(x.total_ci, false)}};
+                        {"distribution", t.inputs[i].distribution}};
+    put_index(j, "S1", x.first, x.first_ci);
+    put_index(j, "ST", x.total, x.total_ci);
+    put_index(j, "S1_fixed_history", x.fixed_history, x.fixed_history_ci);
     if (t.exact) {
       j["exact_S1"] = t.exact->first[i];
       j["exact_ST"] = t.exact->total[i];
+      j["exact_S1_fixed_history"] = t.exact->fixed_history[i];
     }
     sum_first += x.first.value_or(0.0);
     inputs.push_back(std::move(j));
+  }
+  nlohmann::json streams = nlohmann::json::object();
+  put_index(streams, "S1", r.streams.first, r.streams.first_ci);
+  put_index(streams, "ST", r.streams.total, r.streams.total_ci);
+  if (t.exact) {
+    streams["exact_S1"] = t.exact->streams_first;
+    streams["exact_ST"] = t.exact->streams_total;
   }
   return {{"servolife_version", kVersion},
           {"command", "sobol"},
@@ -174,16 +187,18 @@ nlohmann::json result_json(const SobolOptions& o, const SobolTarget& t, const So
           {"output_mean", number_or_null(r.mean)},
           {"output_variance", number_or_null(r.variance)},
           {"sum_S1", sum_first},
-          {"streams",
-           {{"S1", number_or_null(r.streams.first)},
-            {"S1_lower", interval_json(r.streams.first_ci, true)},
-            {"S1_upper", interval_json(r.streams.first_ci, false)}}},
+          {"streams", streams},
           {"inputs", inputs},
           {"timing", {{"seconds", r.elapsed_s}, {"threads", r.threads}}}};
 }
 
 std::string fmt_opt(const nlohmann::json& v) {
   return v.is_null() ? std::string("   -  ") : fmt::format("{:6.3f}", v.get<double>());
+}
+
+std::string index_text(const nlohmann::json& j, const std::string& key) {
+  return fmt::format("{} [{}, {}]", fmt_opt(j[key]), fmt_opt(j[key + "_lower"]),
+                     fmt_opt(j[key + "_upper"]));
 }
 
 std::string result_text(const nlohmann::json& j) {
@@ -193,25 +208,29 @@ std::string result_text(const nlohmann::json& j) {
       j["model"].get<std::string>(), j["base_samples"].get<int>(),
       j["evaluations"].get<std::uint64_t>(), j["plan"].get<std::string>(),
       j["seed"].get<std::uint64_t>());
-  s += fmt::format("{:.0f} % bootstrap percentile intervals ({} replicates)\n",
-                   100.0 * j["confidence"].get<double>(), j["bootstrap"].get<int>());
-  s += fmt::format("  {:<44} {:>6} {:>17} {:>6} {:>17}\n", "input", "S1", "interval", "ST",
-                   "interval");
+  s += fmt::format(
+      "{:.0f} % bootstrap percentile intervals ({} replicates); S1, ST classical (the random "
+      "history W an input of its own), S1|W at a fixed history (S1 + S1W)\n",
+      100.0 * j["confidence"].get<double>(), j["bootstrap"].get<int>());
+  s += fmt::format("  {:<44} {:>6} {:>17} {:>6} {:>17} {:>6} {:>17}\n", "input", "S1", "interval",
+                   "ST", "interval", "S1|W", "interval");
   for (const auto& in : j["inputs"]) {
-    s += fmt::format("  {:<44} {} [{}, {}] {} [{}, {}]", in["path"].get<std::string>(),
-                     fmt_opt(in["S1"]), fmt_opt(in["S1_lower"]), fmt_opt(in["S1_upper"]),
-                     fmt_opt(in["ST"]), fmt_opt(in["ST_lower"]), fmt_opt(in["ST_upper"]));
+    s += fmt::format("  {:<44} {} {} {}", in["path"].get<std::string>(), index_text(in, "S1"),
+                     index_text(in, "ST"), index_text(in, "S1_fixed_history"));
     if (in.contains("exact_S1")) {
-      s += fmt::format("  exact {:.4f} / {:.4f}", in["exact_S1"].get<double>(),
-                       in["exact_ST"].get<double>());
+      s += fmt::format("  exact {:.4f} / {:.4f} / {:.4f}", in["exact_S1"].get<double>(),
+                       in["exact_ST"].get<double>(), in["exact_S1_fixed_history"].get<double>());
     }
     s += '\n';
   }
   const auto& w = j["streams"];
-  s += fmt::format("  {:<44} {} [{}, {}]   (random streams: particles, history, sticking)\n",
-                   "streams (first order)", fmt_opt(w["S1"]), fmt_opt(w["S1_lower"]),
-                   fmt_opt(w["S1_upper"]));
-  s += fmt::format("sum S1 = {:.3f}; time {:.2f} s on {} threads\n", j["sum_S1"].get<double>(),
+  s += fmt::format("  {:<44} {} {}", "random history W (streams)", index_text(w, "S1"),
+                   index_text(w, "ST"));
+  if (w.contains("exact_S1")) {
+    s += fmt::format("  exact {:.4f} / {:.4f}", w["exact_S1"].get<double>(),
+                     w["exact_ST"].get<double>());
+  }
+  s += fmt::format("\nsum S1 = {:.3f}; time {:.2f} s on {} threads\n", j["sum_S1"].get<double>(),
                    j["timing"]["seconds"].get<double>(), j["timing"]["threads"].get<int>());
   return s;
 }
@@ -223,8 +242,12 @@ void run_sobol(const SobolOptions& o) {
   try {
     r = sobol_analysis(*t.evaluator, s);
   } catch (const SampleError& e) {
-    throw InputError(
-        fmt::format("sobol: base row {} (seed {}) failed: {}", e.index, e.seed, e.what()));
+    // The B rows' intrinsic randomness is keyed kSobolHistoryOffset + j (engine/sobol.hpp).
+    const bool b_history = e.index >= kSobolHistoryOffset;
+    throw InputError(fmt::format("sobol: base row {}{} (seed {}) failed: {}",
+                                 b_history ? e.index - kSobolHistoryOffset : e.index,
+                                 b_history ? " with the B rows' random history" : "", e.seed,
+                                 e.what()));
   }
   const nlohmann::json j = result_json(o, t, s, r);
   emit_study_result(j, {o.out, "sobol.json", o.json}, result_text(j));
@@ -239,7 +262,7 @@ void register_sobol_command(CLI::App& app) {
       "Global sensitivity: Sobol first-order and total indices (Saltelli design, bootstrap "
       "intervals) of life, log-life or the B10 failure indicator");
   cmd->add_option("config", o->config, "TOML config file (life model or [analytic])")->required();
-  cmd->add_option("--base", o->base, "Base rows N (N (d + 2) evaluations; default 4096)");
+  cmd->add_option("--base", o->base, "Base rows N (N (d + 3) evaluations; default 4096)");
   cmd->add_option("--bootstrap", o->bootstrap, "Bootstrap replicates (default 500; 0: none)");
   cmd->add_option("--output", o->output, "life | log_life | b10_indicator (default life)");
   cmd->add_option("--plan", o->plan, "Plan of the A|B matrix: sobol (default) or mc");

@@ -37,6 +37,8 @@ std::string_view to_string(Stream s) {
       return "trapped_counts";
     case Stream::sobol_bootstrap:
       return "sobol_bootstrap";
+    case Stream::analytic_noise:
+      return "analytic_noise";
     case Stream::lhs_permutation:
       return "lhs_permutation";
     case Stream::sobol_shift:

@@ -32,6 +32,7 @@ enum class Stream : std::uint32_t {
   trajectory = 4,          // contamination-class trajectory (Markov chain, intervals)
   trapped_counts = 5,      // Poisson numbers of trapped particles per static phase
   sobol_bootstrap = 6,     // Sobol-index bootstrap: index = replicate, resampled base rows
+  analytic_noise = 7,      // the intrinsic noise Z of an analytic test model (engine/sobol.hpp)
   // Plan internals: index = LHS block (sub = dimension) / Sobol dimension.
   lhs_permutation = 64,
   sobol_shift = 65,

@@ -81,10 +81,19 @@ StudySection sobol_section(const nlohmann::json& j) {
   std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) {
     return or_zero(a, "/ST") > or_zero(b, "/ST");
   });
+  // The model's intrinsic randomness W (one more input group) after the inputs; a sobol.json
+  // of servolife before W had its own column has no streams ST: no bar then.
+  const bool has_w = json_number(j, "/streams/ST").has_value();
+  std::vector<nlohmann::json> bar_rows = rows;
+  if (has_w) {
+    nlohmann::json w = j.at("streams");
+    w["path"] = "random history W (streams)";
+    bar_rows.push_back(std::move(w));
+  }
   ReportFigure f{"sobol-indices", "Sobol indices S1 and ST per input", "", ""};
   std::vector<std::string> names;
   std::array<svg::BarSeries, 2> bars;
-  for (const auto& r : rows) {
+  for (const auto& r : bar_rows) {
     names.push_back(json_text(r, "/path"));
     for (int k = 0; k < 2; ++k) {
       const std::string key = k == 0 ? "/S1" : "/ST";
@@ -95,11 +104,7 @@ StudySection sobol_section(const nlohmann::json& j) {
     }
   }
   const std::string conf = format_percent(json_number(j, "/confidence"), 0);
-  const std::string streams = json_number(j, "/streams/S1")
-                                  ? fmt::format(" Random streams (the shared history W): S_W = {}.",
-                                                interval_text(j, "/streams/S1"))
-                                  : "";
-  if (!names.empty()) {
+  if (!rows.empty()) {
     // Horizontal: the input paths are long, so they go down the side.
     svg::BarChart c(f.title, names, "", svg::Axis("Sobol index [–]"),
                     svg::BarChart::Layout::grouped, true);
@@ -114,22 +119,34 @@ StudySection sobol_section(const nlohmann::json& j) {
   }
   f.caption = fmt::format(
       "Output {}, base N = {} ({} evaluations, plan {}); whiskers: {} bootstrap intervals "
-      "({} replicates); inputs sorted by ST.{}",
+      "({} replicates); inputs sorted by ST. Classical indices: the random history W "
+      "(particles, class trajectory, sticking draws) is an input of its own{}.",
       json_text(j, "/output"), json_text(j, "/base_samples"), json_text(j, "/evaluations"),
-      json_text(j, "/plan"), conf, json_text(j, "/bootstrap_used"), streams);
-  if (names.empty()) f.caption = "Missing: sobol.json lists no inputs.";
+      json_text(j, "/plan"), conf, json_text(j, "/bootstrap_used"),
+      has_w ? fmt::format(" (last bar: S_W = {}, ST_W = {})", interval_text(j, "/streams/S1"),
+                          interval_text(j, "/streams/ST"))
+            : "");
+  if (rows.empty()) f.caption = "Missing: sobol.json lists no inputs.";
   sec.figures.push_back(f);
-  ReportTable t{"sobol-table", "Sobol indices", {"input", "unit", "S1", "ST"}, {}, ""};
+  ReportTable t{"sobol-table",
+                "Sobol indices",
+                {"input", "unit", "S1", "ST", "S1 at a fixed history"},
+                {},
+                ""};
   for (const auto& r : rows) {
     t.rows.push_back({json_text(r, "/path"), json_text(r, "/unit", ""), interval_text(r, "/S1"),
-                      interval_text(r, "/ST")});
+                      interval_text(r, "/ST"), interval_text(r, "/S1_fixed_history")});
   }
   if (json_number(j, "/streams/S1")) {
-    t.rows.push_back({"random streams (S_W)", "", interval_text(j, "/streams/S1"), "—"});
+    t.rows.push_back({"random history W (streams)", "", interval_text(j, "/streams/S1"),
+                      interval_text(j, "/streams/ST"), "—"});
   }
-  t.note = fmt::format("Output {}, N = {}, sum S1 = {}; intervals {} bootstrap. {}",
-                       json_text(j, "/output"), json_text(j, "/base_samples"),
-                       share_text(j, "/sum_S1"), conf, study_note(j));
+  t.note = fmt::format(
+      "Output {}, N = {}, sum S1 = {}; intervals {} bootstrap. S1 at a fixed history = "
+      "S1 + S1W, the first-order index of the input with the random history held common "
+      "(its main effect plus its interaction with the history). {}",
+      json_text(j, "/output"), json_text(j, "/base_samples"), share_text(j, "/sum_S1"), conf,
+      study_note(j));
   sec.tables.push_back(t);
   return sec;
 }

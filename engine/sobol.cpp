@@ -49,20 +49,23 @@ void SaltelliEvaluator::evaluate(std::uint64_t seed, std::uint64_t first,
   const std::span<double> points = scratch.doubles(kScratchSlot, out.size() * d);
   std::size_t k = 0;
   while (k < out.size()) {
-    const std::uint64_t variant = (first + k) / base_;  // 0: A, 1: B, 2 + i: AB_i
+    // 0: A, 1: B, 2 + i: AB_i, d + 2: BA_W (B's inputs, A's history).
+    const std::uint64_t variant = (first + k) / base_;
     const std::uint64_t j0 = (first + k) % base_;
     const std::size_t len =
         static_cast<std::size_t>(std::min<std::uint64_t>(out.size() - k, base_ - j0));
+    const bool all_b = variant == 1 || variant == d + 2;
     for (std::size_t r = 0; r < len; ++r) {
       const double* a = ab_.data() + (j0 + r) * 2 * d;  // A_j, then B_j at a + d
       double* p = points.data() + (k + r) * d;
       for (std::size_t i = 0; i < d; ++i) {
-        const bool from_b = variant == 1 || (variant >= 2 && i == variant - 2);
+        const bool from_b = all_b || (variant >= 2 && variant < d + 2 && i == variant - 2);
         p[i] = from_b ? a[d + i] : a[i];
       }
     }
-    // Row k is sample j0 + r of the model: the same streams for A_j, B_j and AB_i,j.
-    model_.evaluate(seed, j0, points.subspan(k * d, len * d), out.subspan(k, len), scratch);
+    // The model's sample index keys its intrinsic randomness W: B's own, every other row A's.
+    const std::uint64_t history = variant == 1 ? kSobolHistoryOffset + j0 : j0;
+    model_.evaluate(seed, history, points.subspan(k * d, len * d), out.subspan(k, len), scratch);
     k += len;
   }
 }
@@ -84,29 +87,37 @@ SobolEstimates saltelli_estimates(std::span<const double> f, std::uint64_t base,
   const auto n = static_cast<double>(rows.size());
   const double* fa = f.data();
   const double* fb = f.data() + base;
+  const double* fbaw = f.data() + (d + 2) * base;
   double sum = 0.0;
   for (std::uint32_t j : rows) sum += fa[j] + fb[j];
   e.mean = sum / (2.0 * n);
+  const double m = e.mean;
   double ss = 0.0;
-  for (std::uint32_t j : rows) {
-    ss += (fa[j] - e.mean) * (fa[j] - e.mean) + (fb[j] - e.mean) * (fb[j] - e.mean);
-  }
+  for (std::uint32_t j : rows) ss += (fa[j] - m) * (fa[j] - m) + (fb[j] - m) * (fb[j] - m);
   e.variance = rows.size() > 0 ? ss / (2.0 * n - 1.0) : 0.0;
+  const bool ok = e.variance > 0.0;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  double cov = 0.0;
-  for (std::uint32_t j : rows) cov += (fa[j] - e.mean) * (fb[j] - e.mean);
-  e.streams = e.variance > 0.0 ? cov / n / e.variance : nan;
+  double w_first = 0.0;
+  double w_total = 0.0;
+  for (std::uint32_t j : rows) {
+    w_first += (fa[j] - m) * (fbaw[j] - fb[j]);  // B_j and BA_W,j differ only in W
+    w_total += (fb[j] - fbaw[j]) * (fb[j] - fbaw[j]);
+  }
+  e.streams_first = ok ? w_first / n / e.variance : nan;
+  e.streams_total = ok ? w_total / (2.0 * n) / e.variance : nan;
   for (std::size_t i = 0; i < d; ++i) {
     const double* fab = f.data() + (2 + i) * base;
     double first = 0.0;
     double total = 0.0;
+    double fixed = 0.0;
     for (std::uint32_t j : rows) {
-      first += (fb[j] - e.mean) * (fab[j] - fa[j]);  // Saltelli 2010 (b)
+      first += (fb[j] - m) * (fab[j] - fa[j]);       // Saltelli 2010 (b)
       total += (fa[j] - fab[j]) * (fa[j] - fab[j]);  // Jansen
+      fixed += (fbaw[j] - m) * (fab[j] - fa[j]);     // the same at A's history
     }
-    const bool ok = e.variance > 0.0;
     e.first.push_back(ok ? first / n / e.variance : nan);
     e.total.push_back(ok ? total / (2.0 * n) / e.variance : nan);
+    e.fixed_history.push_back(ok ? fixed / n / e.variance : nan);
   }
   return e;
 }
@@ -214,24 +225,33 @@ SobolResult sobol_analysis(const BatchEvaluator& model, const SobolSettings& s) 
     });
   }
   for (const auto& r : reps) result.bootstrap_used += r.variance > 0.0 ? 1 : 0;
+  const auto interval_of = [&](auto member, std::size_t i) {
+    std::vector<double> v;
+    for (const auto& r : reps) v.push_back(member(r, i));
+    return percentile_interval(std::move(v), s.confidence);
+  };
+  const auto first_of = [](const SobolEstimates& e, std::size_t i) { return e.first[i]; };
+  const auto total_of = [](const SobolEstimates& e, std::size_t i) { return e.total[i]; };
+  const auto fixed_of = [](const SobolEstimates& e, std::size_t i) { return e.fixed_history[i]; };
   for (std::size_t i = 0; i < d; ++i) {
     SobolIndex idx;
     idx.first = finite(point.first[i]);
     idx.total = finite(point.total[i]);
-    std::vector<double> s1, st;
-    for (const auto& r : reps) {
-      s1.push_back(r.first[i]);
-      st.push_back(r.total[i]);
-    }
-    if (idx.first) idx.first_ci = percentile_interval(std::move(s1), s.confidence);
-    if (idx.total) idx.total_ci = percentile_interval(std::move(st), s.confidence);
+    idx.fixed_history = finite(point.fixed_history[i]);
+    if (idx.first) idx.first_ci = interval_of(first_of, i);
+    if (idx.total) idx.total_ci = interval_of(total_of, i);
+    if (idx.fixed_history) idx.fixed_history_ci = interval_of(fixed_of, i);
     result.indices.push_back(idx);
   }
-  result.streams.first = finite(point.streams);
+  result.streams.first = finite(point.streams_first);
+  result.streams.total = finite(point.streams_total);
   if (result.streams.first) {
-    std::vector<double> sw;
-    for (const auto& r : reps) sw.push_back(r.streams);
-    result.streams.first_ci = percentile_interval(std::move(sw), s.confidence);
+    result.streams.first_ci =
+        interval_of([](const SobolEstimates& e, std::size_t) { return e.streams_first; }, 0);
+  }
+  if (result.streams.total) {
+    result.streams.total_ci =
+        interval_of([](const SobolEstimates& e, std::size_t) { return e.streams_total; }, 0);
   }
   result.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;

@@ -33,13 +33,19 @@ TEST_CASE("sobol: bit-identical JSON for 1 and 2 threads and Ishigami within 0.0
   const auto b = nlohmann::json::parse(two.out);
   CHECK(without_timing(a).dump() == without_timing(b).dump());
   CHECK(a["model"] == "ishigami");
-  CHECK(a["evaluations"] == 8192 * 5);
+  CHECK(a["evaluations"] == 8192 * 6);  // A, B, AB_1..3, BA_W
   REQUIRE(a["inputs"].size() == 3);
   for (const auto& in : a["inputs"]) {
     // Exact values in the document (analytic), estimates within issue 7's 0.02.
     CHECK(in["S1"].get<double>() == Approx(in["exact_S1"].get<double>()).margin(0.02));
     CHECK(in["ST"].get<double>() == Approx(in["exact_ST"].get<double>()).margin(0.02));
+    // No intrinsic randomness: the fixed-history index is the classical one, bit for bit.
+    CHECK(in["S1_fixed_history"] == in["S1"]);
+    CHECK(in["exact_S1_fixed_history"] == in["exact_S1"]);
   }
+  CHECK(a["streams"]["S1"] == 0.0);
+  CHECK(a["streams"]["ST"] == 0.0);
+  CHECK(a["streams"]["exact_ST"] == 0.0);
   CHECK(a["inputs"][0]["exact_S1"].get<double>() == Approx(0.3139).margin(5e-5));
 }
 
@@ -53,8 +59,12 @@ TEST_CASE("sobol of the life model: identical JSON for 1 and 2 threads", "[cli]"
   const auto a = nlohmann::json::parse(one.out);
   CHECK(without_timing(a).dump() == without_timing(nlohmann::json::parse(two.out)).dump());
   CHECK(a["model"] == "life");
-  CHECK(a["evaluations"] == 256 * 16);  // 14 uncertain inputs: N (d + 2)
+  CHECK(a["evaluations"] == 256 * 17);  // 14 uncertain inputs: N (d + 3)
   CHECK(a["inputs"].size() == 14);
+  // The random history W has its own first-order and total index, with intervals.
+  CHECK(a["streams"]["ST"].get<double>() > 0.0);
+  CHECK(a["streams"]["ST_upper"].get<double>() >= a["streams"]["ST_lower"].get<double>());
+  CHECK(a["inputs"][0].contains("S1_fixed_history_lower"));
 }
 
 TEST_CASE("sobol: linear config and out DIR", "[cli]") {

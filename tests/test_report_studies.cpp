@@ -109,6 +109,10 @@ TEST_CASE("report draws Sobol bars whose lengths are the indices of sobol.json")
   std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) {
     return a["ST"].template get<double>() > b["ST"].template get<double>();
   });
+  // The random history W (sobol.json's streams) is the last bar of each series.
+  nlohmann::json w = s["streams"];
+  w["path"] = "random history W (streams)";
+  rows.push_back(w);
   const auto rects = data_group(*svg).all("rect");
   REQUIRE(rects.size() == 2 * rows.size());
   // Pixels per index unit from the longest bar; every bar's length must match its index to
@@ -124,6 +128,7 @@ TEST_CASE("report draws Sobol bars whose lengths are the indices of sobol.json")
             Approx(std::abs(v) * px).margin(0.5));
     }
   }
+  rows.pop_back();
   CHECK(html.find("base N = 512") != std::string::npos);
   CHECK(html.find("S_W =") != std::string::npos);  // the streams share is reported
   // report.md: the Sobol table with each input's S1 and ST to 3 decimals.
@@ -137,6 +142,10 @@ TEST_CASE("report draws Sobol bars whose lengths are the indices of sobol.json")
                               r["ST_lower"].get<double>(), r["ST_upper"].get<double>())) !=
           std::string::npos);
   }
+  // The fixed-history column and the history's own row (Ishigami has none: exactly 0).
+  CHECK(md.find("S1 at a fixed history") != std::string::npos);
+  CHECK(md.find("| random history W (streams) |  | 0.000 [0.000, 0.000] | 0.000 [0.000, "
+                "0.000] | — |") != std::string::npos);
 }
 
 TEST_CASE("report draws the tornado, sweep curves and requirement of the studies in DIR") {

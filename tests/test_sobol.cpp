@@ -1,6 +1,7 @@
 // Sobol indices by the Saltelli design (engine/sobol.hpp) on the analytic models with exact
-// indices (engine/analytic_models.hpp): Ishigami and a linear additive model; bootstrap
-// coverage; common random numbers; thread-count determinism; output transforms.
+// indices (engine/analytic_models.hpp): Ishigami and a linear additive model, with and without
+// an intrinsic noise W; bootstrap coverage; the keying of W by row; common random numbers;
+// thread-count determinism; output transforms.
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -37,9 +38,10 @@ SobolSettings settings(std::uint64_t base, std::uint32_t bootstrap, std::uint64_
   return s;
 }
 
-// y = 10 + u0 + 0.5 w_j, w_j uniform from the erosion stream of sample j, and a second input
-// u1 the model ignores. Common random numbers make f(A_j) - f(AB_1,j) exactly 0, so S_1 and
-// ST_1 are exactly 0; independent noise per row would give ST_1 = Var(0.5 w) / V = 0.2.
+// y = 10 + u0 + 0.5 w, w uniform from the erosion stream of the sample index the row is
+// evaluated as (its history W), and a second input u1 the model ignores. A_j and AB_1,j share
+// W, so f(A_j) - f(AB_1,j) is exactly 0 and S_1, ST_1 are exactly 0; independent noise per row
+// would give ST_1 = Var(0.5 w) / V = 0.2.
 class NoisyEvaluator final : public BatchEvaluator {
  public:
   std::size_t dimensions() const override { return 2; }
@@ -52,6 +54,26 @@ class NoisyEvaluator final : public BatchEvaluator {
     }
   }
 };
+
+// life = the sample index a row is evaluated as (exact in a double below 2^53): shows how the
+// design keys each row's intrinsic randomness.
+class IndexEvaluator final : public BatchEvaluator {
+ public:
+  std::size_t dimensions() const override { return 2; }
+  void evaluate(std::uint64_t, std::uint64_t first, std::span<const double>,
+                std::span<SampleResult> out, BatchScratch&) const override {
+    for (std::size_t r = 0; r < out.size(); ++r) {
+      out[r] = {static_cast<double>(first + r), FailureMode::erosion, false, 0};
+    }
+  }
+};
+
+// Ishigami plus the noise (2 + x1) Z: an interaction of x1 with the intrinsic randomness.
+AnalyticConfig noisy_ishigami_config() {
+  return config_of(
+      "[analytic]\nmodel = \"ishigami\"\nnoise_sd = 2.0\nnoise_input = \"x1\"\n"
+      "noise_slope = 1.0\n");
+}
 
 }  // namespace
 
@@ -73,7 +95,7 @@ TEST_CASE("Ishigami indices within 0.02 at 2^14 base rows and 99 % intervals cov
   s.confidence = 0.99;
   const SobolResult r = sobol_analysis(model, s);
   const ExactIndices e = exact_indices(c);
-  REQUIRE(r.evaluations == (1u << 14) * 5);
+  REQUIRE(r.evaluations == (1u << 14) * 6);  // A, B, AB_1..3, BA_W
   // Total variance V = 13.8446 (analytic: V1 + V2 + V13); tolerance 2 %.
   CHECK(r.variance == Approx(13.8446).epsilon(0.02));
   for (std::size_t i = 0; i < 3; ++i) {
@@ -87,8 +109,73 @@ TEST_CASE("Ishigami indices within 0.02 at 2^14 base rows and 99 % intervals cov
     CHECK(r.indices[i].total_ci->upper >= e.total[i]);
     CHECK(r.indices[i].first_ci->upper - r.indices[i].first_ci->lower < 0.1);
   }
-  // No random streams in the model: their index is 0 (A and B independent), within 0.02.
-  CHECK(*r.streams.first == Approx(0.0).margin(0.02));
+  // No intrinsic randomness: f(BA_W) = f(B) bit for bit, so S_W = ST_W = 0 and the
+  // fixed-history index is the classical one, exactly.
+  CHECK(*r.streams.first == 0.0);
+  CHECK(*r.streams.total == 0.0);
+  for (std::size_t i = 0; i < 3; ++i) CHECK(*r.indices[i].fixed_history == *r.indices[i].first);
+}
+
+TEST_CASE("Ishigami with noise (2 + x1) Z: exact classical and fixed-history indices", "[sobol]") {
+  const AnalyticConfig c = noisy_ishigami_config();
+  const ExactIndices e = exact_indices(c);
+  // By hand (engine/analytic_models.hpp): h = 2 + x1, m = E h = 2, v = Var h = π²/3;
+  // V = 13.8446 + 4 + π²/3 = 21.1345; V1 = 4.3459, VT1 = 7.7196, V2 = 6.125, VT3 = 3.3737.
+  const double v = std::numbers::pi * std::numbers::pi / 3.0;
+  const double total = 13.844588 + 4.0 + v;
+  CHECK(e.first[0] == Approx(4.345888 / total).epsilon(1e-6));
+  CHECK(e.first[1] == Approx(6.125 / total).epsilon(1e-6));
+  CHECK(e.first[2] == 0.0);
+  CHECK(e.total[0] == Approx((7.719588 + v) / total).epsilon(1e-6));
+  CHECK(e.total[2] == Approx(3.373700 / total).epsilon(1e-6));
+  CHECK(e.fixed_history[0] == Approx((4.345888 + v) / total).epsilon(1e-6));
+  CHECK(e.fixed_history[1] == e.first[1]);  // x2 does not interact with the noise
+  CHECK(e.streams_first == Approx(4.0 / total).epsilon(1e-6));
+  CHECK(e.streams_total == Approx((4.0 + v) / total).epsilon(1e-6));
+
+  const AnalyticEvaluator model(c);
+  SobolSettings s = settings(1 << 14, 200, 20261214, model.offset());
+  s.confidence = 0.99;
+  const SobolResult r = sobol_analysis(model, s);
+  CHECK(r.variance == Approx(total).epsilon(0.03));
+  // Tolerance 0.025: bootstrap sd of these estimators at N = 2^14 is below 0.008 here.
+  for (std::size_t i = 0; i < 3; ++i) {
+    INFO("input " << i);
+    CHECK(*r.indices[i].first == Approx(e.first[i]).margin(0.025));
+    CHECK(*r.indices[i].total == Approx(e.total[i]).margin(0.025));
+    CHECK(*r.indices[i].fixed_history == Approx(e.fixed_history[i]).margin(0.025));
+    CHECK(r.indices[i].first_ci->lower <= e.first[i]);
+    CHECK(r.indices[i].first_ci->upper >= e.first[i]);
+    CHECK(r.indices[i].fixed_history_ci->lower <= e.fixed_history[i]);
+    CHECK(r.indices[i].fixed_history_ci->upper >= e.fixed_history[i]);
+  }
+  CHECK(*r.streams.first == Approx(e.streams_first).margin(0.025));
+  CHECK(*r.streams.total == Approx(e.streams_total).margin(0.025));
+  // The classical and the fixed-history index of x1 differ by v / V = 0.156, far beyond
+  // the estimators' noise: the first-order index reported as S1 is the classical one.
+  CHECK(*r.indices[0].fixed_history - *r.indices[0].first == Approx(v / total).margin(0.03));
+}
+
+TEST_CASE("Design keys W by row: A, AB_i, BA_W at index j and B at 2^32 + j", "[sobol]") {
+  const IndexEvaluator model;
+  const std::uint64_t n = 8;
+  const std::vector<double> ab = saltelli_base_points(PlanKind::monte_carlo, 2, n, 3);
+  const SaltelliEvaluator design(model, ab, n);
+  REQUIRE(design.rows() == n * 5);
+  // Batches of 3 rows straddle the variant boundaries (k = 8, 16, ...).
+  std::vector<SampleResult> out(design.rows());
+  BatchScratch scratch;
+  for (std::uint64_t k = 0; k < design.rows(); k += 3) {
+    const std::size_t len = std::min<std::uint64_t>(3, design.rows() - k);
+    design.evaluate(3, k, {}, std::span(out).subspan(k, len), scratch);
+  }
+  for (std::uint64_t v = 0; v < 5; ++v) {
+    for (std::uint64_t j = 0; j < n; ++j) {
+      INFO("variant " << v << " row " << j);
+      const double expected = static_cast<double>(v == 1 ? kSobolHistoryOffset + j : j);
+      CHECK(out[v * n + j].life == expected);
+    }
+  }
 }
 
 TEST_CASE("Bootstrap 90 % intervals cover the exact Ishigami indices about 90 % of the time",
@@ -160,25 +247,28 @@ upper = 2.0
   }
 }
 
-TEST_CASE("Common random numbers: A_j and AB_i,j share the model's streams", "[sobol]") {
+TEST_CASE("Intrinsic randomness: A_j and AB_i,j share W, B_j has its own", "[sobol]") {
   const NoisyEvaluator model;
   const SobolResult r = sobol_analysis(model, settings(2048, 50, 3, 0.0));
   // Exactly 0: f(A_j) = f(AB_1,j) bit for bit (same u0, same noise stream j), so both
   // estimators' sums are sums of exact zeros.
   CHECK(*r.indices[1].total == 0.0);
   CHECK(*r.indices[1].first == 0.0);
-  // V = Var(u0) + Var(0.5 noise) = 1/12 + 0.25/12; the AB_0 rows differ from A only in u0
-  // (same noise), so S_0 = ST_0 = (1/12) / (1.25/12) = 0.8, the noise share 0.2 belongs to no
-  // input. Tolerance 0.03: estimator sd ~ 0.01 at N = 2048.
+  CHECK(*r.indices[1].fixed_history == 0.0);
+  // V = Var(u0) + Var(0.5 w) = 1/12 + 0.25/12; additive, so S_0 = ST_0 = (1/12) / (1.25/12)
+  // = 0.8 (also at a fixed history) and S_W = ST_W = 0.2. Tolerance 0.03: estimator sd ~ 0.01
+  // at N = 2048.
   CHECK(*r.indices[0].first == Approx(0.8).margin(0.03));
   CHECK(*r.indices[0].total == Approx(0.8).margin(0.03));
+  CHECK(*r.indices[0].fixed_history == Approx(0.8).margin(0.03));
   CHECK(r.variance == Approx(1.25 / 12.0).epsilon(0.05));
-  // The streams' first-order index: Var(0.5 w) / V = 0.2 (A_j and B_j share only w).
   CHECK(*r.streams.first == Approx(0.2).margin(0.03));
+  CHECK(*r.streams.total == Approx(0.2).margin(0.03));
 }
 
 TEST_CASE("Sobol results are bit-identical for 1 and 2 threads", "[sobol]") {
-  const AnalyticEvaluator model(ishigami_config());
+  // With the noise, so that the keying of W is exercised in parallel batches too.
+  const AnalyticEvaluator model(noisy_ishigami_config());
   SobolSettings s = settings(4096, 100, 11, model.offset());
   s.threads = 1;
   const SobolResult a = sobol_analysis(model, s);
@@ -186,11 +276,16 @@ TEST_CASE("Sobol results are bit-identical for 1 and 2 threads", "[sobol]") {
   const SobolResult b = sobol_analysis(model, s);
   REQUIRE(a.indices.size() == b.indices.size());
   CHECK(a.variance == b.variance);
+  CHECK(*a.streams.first == *b.streams.first);
+  CHECK(*a.streams.total == *b.streams.total);
+  CHECK(a.streams.total_ci->lower == b.streams.total_ci->lower);
   for (std::size_t i = 0; i < a.indices.size(); ++i) {
     CHECK(*a.indices[i].first == *b.indices[i].first);
     CHECK(*a.indices[i].total == *b.indices[i].total);
+    CHECK(*a.indices[i].fixed_history == *b.indices[i].fixed_history);
     CHECK(a.indices[i].first_ci->lower == b.indices[i].first_ci->lower);
     CHECK(a.indices[i].total_ci->upper == b.indices[i].total_ci->upper);
+    CHECK(a.indices[i].fixed_history_ci->upper == b.indices[i].fixed_history_ci->upper);
   }
 }
 
@@ -241,5 +336,12 @@ TEST_CASE("Analytic config errors", "[sobol]") {
   CHECK_THAT(error_of("[analytic]\nmodel = \"linear\"\n[[analytic.input]]\nname = \"x\"\n"
                       "coefficient = 1.0\ndist = \"uniform\"\nlower = 2.0\nupper = 1.0\n"),
              Catch::Contains("dist"));
+  CHECK_THAT(error_of("[analytic]\nmodel = \"ishigami\"\nnoise_input = \"x4\"\n"
+                      "noise_slope = 1.0\n"),
+             Catch::Contains("'x4' is not an input; allowed: x1, x2, x3"));
+  CHECK_THAT(error_of("[analytic]\nmodel = \"ishigami\"\nnoise_slope = 1.0\n"),
+             Catch::Contains("noise_input and noise_slope go together"));
+  CHECK_THAT(error_of("[analytic]\nmodel = \"ishigami\"\nnoise_sd = -1.0\n"),
+             Catch::Contains("noise_sd"));
   CHECK_FALSE(read_analytic_config("[valve]\n", "life.toml").has_value());
 }
