@@ -26,8 +26,9 @@
 // B_j and AB_i,j share only x_i, so S_i is the classical Var(E[Y | x_i]) / V; A_j and AB_i,j
 // differ only in x_i, so ST_i = E[Var(Y | x_~i, W)] / V is the classical total effect (it
 // includes x_i's interactions with W). BA_W,j shares (x_i, W) with AB_i,j and W with A_j, so
-// S_i|W = (Var E[Y | x_i, W] - Var E[Y | W]) / V = S_i + S_iW: the main effect of x_i at a
-// fixed history plus its interaction with the history. For a model without intrinsic
+// S_i|W = (Var E[Y | x_i, W] - Var E[Y | W]) / V = S_i + S_iW: x_i's first-order effect with
+// the history held common, its main effect plus its interaction with the history (what this
+// code reported as S_i before W had its own column). For a model without intrinsic
 // randomness f(BA_W) = f(B) bit for bit: S_W = ST_W = 0 and S_i|W = S_i exactly.
 // Bootstrap: B replicates resample the N base rows with replacement (replicate b from
 // make_rng(seed, b, Stream::sobol_bootstrap)); intervals are the percentile intervals at the
