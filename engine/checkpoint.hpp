@@ -21,7 +21,8 @@
 
 namespace servolife {
 
-inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: RunIdentity::sample_revision
+// 2: RunIdentity::sample_revision; 3: the sketch's per-bin min and max and its zero bin.
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 
 // What defines a run's result: a resumed run must match it exactly. Threads are not part
 // of it (they never change a bit).

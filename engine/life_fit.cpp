@@ -419,45 +419,81 @@ void fisher_parameters(LifeFamily f, const detail::FitCore& c, double center, do
   }
 }
 
-// G's quantile at q with its Fisher bounds; extra_var is added to Var(ln x) (p0's share).
-std::array<double, 3> fisher_quantile(LifeFamily f, const detail::FitCore& c, double center,
-                                      double q, double z, double extra_var) {
+// ln G^-1(q) and G's Fisher standard error of it: d ln x / d(u, s) = (1, w b).
+struct LogQuantile {
+  double value;
+  double se;
+};
+LogQuantile log_quantile(LifeFamily f, const detail::FitCore& c, double center, double q) {
   const double w = detail::standard_quantile(f, q);
-  const double lnx = c.u + center + w * c.b;
-  // d ln x / d(u, s) = (1, w b).
   const double g = w * c.b;
-  const double var = c.var_u + 2.0 * g * c.cov_us + g * g * c.var_s + extra_var;
-  const double se = std::sqrt(std::max(var, 0.0));
-  return {std::exp(lnx), std::exp(lnx - z * se), std::exp(lnx + z * se)};
+  const double var = c.var_u + 2.0 * g * c.cov_us + g * g * c.var_s;
+  return {c.u + center + g, std::sqrt(std::max(var, 0.0))};
 }
 
-BLifeEstimate fisher_b_life(LifeFamily f, const detail::FitCore& c, double center,
+}  // namespace
+
+const char* to_string(FisherRule r) {
+  switch (r) {
+    case FisherRule::g_fisher:
+      return "g_fisher";
+    case FisherRule::combined:
+      return "combined";
+    case FisherRule::g_at_p0_limit:
+      return "g_at_p0_limit";
+    case FisherRule::zero:
+      return "zero";
+  }
+  return "unknown";
+}
+
+namespace detail {
+
+BLifeEstimate fisher_b_life(LifeFamily f, const FitCore& c, double center,
                             const ZeroLifeFraction& zero, double p, double z) {
   BLifeEstimate e;
   e.p = p;
   if (zero.count == 0) {
-    const auto [x, lo, hi] = fisher_quantile(f, c, center, p, z, 0.0);
-    e.value = x, e.fisher_lower = lo, e.fisher_upper = hi;
+    const LogQuantile x = log_quantile(f, c, center, p);
+    e.value = std::exp(x.value);
+    e.fisher_lower = std::exp(x.value - z * x.se);
+    e.fisher_upper = std::exp(x.value + z * x.se);
     return e;
   }
-  const double p0 = zero.interval.estimate;
+  const ProportionInterval& p0 = zero.interval;
   const auto q_of = [&](double p0v) { return (p - p0v) / (1.0 - p0v); };
-  if (p > p0) {
-    // Var(ln x) += (b w'(q) dq/dp0)^2 Var(p0), dq/dp0 = -(1 - p) / (1 - p0)^2.
-    const double q = q_of(p0);
-    const double dq = -(1.0 - p) / ((1.0 - p0) * (1.0 - p0));
-    const double slope = c.b * detail::standard_quantile_slope(f, q) * dq;
-    const double var_p0 = p0 * (1.0 - p0) / static_cast<double>(zero.samples);
-    const auto [x, lo, hi] = fisher_quantile(f, c, center, q, z, slope * slope * var_p0);
-    e.value = x, e.fisher_lower = lo, e.fisher_upper = hi;
-  } else if (p > zero.interval.lower) {
-    e.fisher_upper = fisher_quantile(f, c, center, q_of(zero.interval.lower), z, 0.0)[2];
+  const double q = q_of(p0.estimate), q_upper = q_of(p0.lower), q_lower = q_of(p0.upper);
+  // p0's share of each bound: its Clopper-Pearson limit carried through q (squared, beside
+  // G's (z se)^2).
+  const auto p0_term = [](double d) { return d * d; };
+  if (q_upper <= 0.0) {
+    e.fisher_upper_rule = FisherRule::zero;
+  } else {
+    const LogQuantile at = log_quantile(f, c, center, q_upper);
+    if (q <= 0.0) {
+      e.fisher_upper = std::exp(at.value);
+      e.fisher_upper_rule = FisherRule::g_at_p0_limit;
+    } else {
+      const double lnx = log_quantile(f, c, center, q).value;
+      const double d = at.value - lnx;
+      e.fisher_upper = std::exp(lnx + std::sqrt(z * z * at.se * at.se + p0_term(d)));
+      e.fisher_upper_rule = FisherRule::combined;
+    }
   }
-  if (p <= zero.interval.upper) e.fisher_lower = 0.0;
+  if (q > 0.0) e.value = std::exp(log_quantile(f, c, center, q).value);
+  if (q_lower <= 0.0) {
+    e.fisher_lower_rule = FisherRule::zero;
+  } else {
+    const LogQuantile at = log_quantile(f, c, center, q_lower);
+    const double lnx = log_quantile(f, c, center, q).value;
+    const double d = lnx - at.value;
+    e.fisher_lower = std::exp(lnx - std::sqrt(z * z * at.se * at.se + p0_term(d)));
+    e.fisher_lower_rule = FisherRule::combined;
+  }
   return e;
 }
 
-}  // namespace
+}  // namespace detail
 
 DistributionFit fit_distribution(LifeFamily f, const RightCensoredLives& positive,
                                  const ZeroLifeFraction& zero, const FitSettings& settings) {
@@ -486,7 +522,7 @@ DistributionFit fit_distribution(LifeFamily f, const RightCensoredLives& positiv
   const double z = normal_critical_value(settings.confidence);
   fisher_parameters(f, core, d.center, z, fit);
   for (double p : settings.b_levels)
-    fit.b_lives.push_back(fisher_b_life(f, core, d.center, zero, p, z));
+    fit.b_lives.push_back(detail::fisher_b_life(f, core, d.center, zero, p, z));
   if (settings.likelihood_ratio) {
     const auto lik = detail::make_likelihood(f, d, core);
     detail::likelihood_ratio_bounds(*lik, d, core, zero, settings.confidence, fit);

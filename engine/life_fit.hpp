@@ -26,9 +26,15 @@
 //   Fisher: observed information in (u, ln b), inverse = covariance, delta method on the
 //     logs of positive quantities: beta, eta, sigma and the B-lives get exp(log +- z se);
 //     mu gets mu +- z se. A B-life's variance adds the binomial variance of p0 through q.
-//     Where p lies inside p0's Clopper-Pearson interval the delta method does not apply:
-//     the lower bound is 0 when p <= p0_upper, and for p <= p0 (B_p = 0) the upper bound is
-//     G's Fisher upper bound at q(p0_lower) (0 if p <= p0_lower).
+//     A mixture B-life's bounds combine G's Fisher half-width with p0's Clopper-Pearson limit
+//     carried through q(p0) = (p - p0) / (1 - p0), in quadrature (MOVER, Zou & Donner 2008):
+//     ln U = ln x + sqrt((z se_G(q_U))^2 + D_U^2), D_U = ln G^-1(q_U) - ln x, q_U = q(p0_lower),
+//     ln L = ln x - sqrt((z se_G(q_L))^2 + D_L^2), D_L = ln x - ln G^-1(q_L), q_L = q(p0_upper),
+//     with x = G^-1(q(p0)). Where q is linear enough in p0, D ~ z |d ln x / d p0| sd(p0), the
+//     delta method's p0 term; near p0 (q -> 0) D carries p0's interval exactly instead of a
+//     linearisation that grows without limit. So: L = 0 for p <= p0_upper; U = G^-1(q_U) (the
+//     limit of the rule as p -> p0+) for p0_lower < p <= p0 and 0 for p <= p0_lower. Finite,
+//     continuous in p (also across p0 and p0's limits), and each rule is named (FisherRule).
 //   Likelihood ratio: {theta : 2 (l_max - l(theta)) <= chi2_1(confidence)}, the profile
 //     likelihood root-found (Boost toms748) with the nuisance parameters maximized (Boost
 //     brent_find_minima; p0 is profiled too for the B-lives of a mixture). The lower bound of
@@ -89,12 +95,23 @@ struct ParameterEstimate {
   std::optional<double> lr_upper;
 };
 
+// Which rule made a B-life's Fisher bound (see above).
+enum class FisherRule {
+  g_fisher,       // no zero life: G's delta-method bound at q = p
+  combined,       // G's half-width and p0's Clopper-Pearson limit in quadrature
+  g_at_p0_limit,  // upper bound for p0_lower < p <= p0: G's quantile at q(p0_lower)
+  zero,           // 0: lower for p <= p0_upper, upper for p <= p0_lower
+};
+const char* to_string(FisherRule r);
+
 // A B-life of the mixture in flights; bounds nullopt when not found (LR search failed).
 struct BLifeEstimate {
   double p = 0.0;
   double value = 0.0;
   double fisher_lower = 0.0;
   double fisher_upper = 0.0;
+  FisherRule fisher_lower_rule = FisherRule::g_fisher;
+  FisherRule fisher_upper_rule = FisherRule::g_fisher;
   std::optional<double> lr_lower;
   std::optional<double> lr_upper;
 };

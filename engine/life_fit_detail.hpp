@@ -58,6 +58,11 @@ void likelihood_ratio_bounds(const ConditionalLikelihood& lik, const LogLives& d
                              const FitCore& mle, const ZeroLifeFraction& zero, double confidence,
                              DistributionFit& fit);
 
+// A mixture B-life at level p with its Fisher bounds (life_fit.hpp), z the normal critical
+// value; `center` adds back the centering of c.u.
+BLifeEstimate fisher_b_life(LifeFamily f, const FitCore& c, double center,
+                            const ZeroLifeFraction& zero, double p, double z);
+
 // Kolmogorov-Smirnov and Anderson-Darling of G against the positive lives' Kaplan-Meier
 // (F_n = 1 - R, its steps streamed).
 void goodness_of_fit(const RightCensoredLives& positive, double n, DistributionFit& fit);

@@ -39,8 +39,10 @@ std::string format_progress(const ProgressUpdate& u) {
     line += "  B10 > horizon";
   } else {
     line +=
-        fmt::format("  B10 {} [{}, {}]", format_optional(u.b10), format_optional(u.b10_lower),
+        fmt::format("  B10 {} [{}, {}]", format_optional(u.b10),
+                    u.b10_lower ? format_optional(u.b10_lower) : std::string("0"),
                     u.b10_upper_censored ? std::string("> horizon") : format_optional(u.b10_upper));
+    if (u.b10_from_sketch) line += " (sketch)";
   }
   if (!u.fixed && std::isfinite(u.precision)) line += fmt::format("  prec {:.3g}", u.precision);
   return line;

@@ -20,6 +20,7 @@ struct ProgressUpdate {
   std::optional<double> b10_upper;
   bool b10_censored = false;        // B10 beyond the horizon
   bool b10_upper_censored = false;  // its upper bound beyond the horizon
+  bool b10_from_sketch = false;     // past the exact-storage cap (life_quantile's sketch path)
   double precision = 0.0;           // the stopping rule's achieved precision (NaN for fixed runs)
 };
 

@@ -34,9 +34,14 @@ std::vector<std::string> b_life_row(const nlohmann::json& s, const std::string& 
     return {label, censored ? "beyond horizon" : "—", interval(json_number(s, p + "/lower"), {}),
             censored ? "censored: fewer failures than p·N within the horizon" : ""};
   }
+  const bool sketch = json_bool(s, p + "/from_sketch", false);
+  const auto width = json_number(s, "/statistics_source/sketch_relative_width");
   return {label, format_flights(value),
           interval(json_number(s, p + "/lower"), json_number(s, p + "/upper")),
-          "order statistic, distribution-free (binomial) bounds"};
+          sketch ? fmt::format("from the quantile sketch (exact lives not stored): within {} of "
+                               "the order statistic, bounds widened to its bins",
+                               format_percent(width.value_or(1e-3), 2))
+                 : "order statistic, distribution-free (binomial) bounds"};
 }
 
 std::string fit_name(const std::string& key) {

@@ -127,12 +127,13 @@ ProgressUpdate RunSink::update(double elapsed) const {
   u.fixed = s_.stopping.criterion == StopCriterion::fixed_samples;
   u.elapsed_s = elapsed;
   u.mean = acc.moments().mean;
-  const LifeQuantile b10 = sketch_quantile(acc, 0.10, s_.trace_confidence);
+  const LifeQuantile b10 = life_quantile(acc, 0.10, s_.trace_confidence);
   u.b10 = b10.value;
   u.b10_lower = b10.lower;
   u.b10_upper = b10.upper;
   u.b10_censored = b10.censored;
   u.b10_upper_censored = b10.upper_censored;
+  u.b10_from_sketch = b10.from_sketch;
   u.precision = achieved_precision(s_.stopping, acc);
   return u;
 }

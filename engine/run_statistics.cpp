@@ -1,6 +1,7 @@
 #include "engine/run_statistics.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -143,6 +144,37 @@ LifeQuantile sketch_quantile(const Accumulator& acc, double p, double confidence
   return quantile_from(at, s.count(), acc.count(), acc.horizon(), p, confidence, true);
 }
 
+namespace {
+
+// The exact k-th smallest failure life: the sketch's value where it is exact (a bin's min or
+// max, or a bin of equal values), else a selection among the stored lives of rank k's bin.
+double exact_at_rank(const Accumulator& acc, std::uint64_t k, std::vector<double>& scratch) {
+  const QuantileSketch& s = acc.sketch();
+  const QuantileSketch::RankValue v = s.value_at_rank(k);
+  if (v.lower == v.upper) return v.value;
+  const QuantileSketch::RankPlace at = s.place_of_rank(k);
+  scratch.clear();
+  for (double x : acc.failure_lives()) {
+    if (s.in_bin(x, at.bin)) scratch.push_back(x);
+  }
+  assert(scratch.size() == s.count_in(at.bin) && at.j >= 1 && at.j <= scratch.size());
+  const auto nth = scratch.begin() + static_cast<std::ptrdiff_t>(at.j - 1);
+  std::nth_element(scratch.begin(), nth, scratch.end());
+  return *nth;
+}
+
+}  // namespace
+
+LifeQuantile life_quantile(const Accumulator& acc, double p, double confidence) {
+  if (!acc.exact()) return sketch_quantile(acc, p, confidence);
+  std::vector<double> scratch;
+  const auto at = [&](std::uint64_t k) {
+    const double v = exact_at_rank(acc, k, scratch);
+    return QuantileSketch::RankValue{v, v, v};
+  };
+  return quantile_from(at, acc.failures(), acc.count(), acc.horizon(), p, confidence, false);
+}
+
 double normal_critical_value(double confidence) {
   check_level(confidence);
   return bm::quantile(bm::normal_distribution<double>(), 0.5 * (1.0 + confidence));
@@ -150,10 +182,12 @@ double normal_critical_value(double confidence) {
 
 namespace {
 
-ProportionInterval reliability_interval(std::uint64_t n, std::uint64_t failures,
+// R = 1 - F with Clopper-Pearson bounds, outward from the failure count's bracket.
+ProportionInterval reliability_interval(std::uint64_t n, const ReliabilityPoint& rp,
                                         double confidence) {
-  const ProportionInterval f = clopper_pearson(n, failures, confidence);
-  return {1.0 - f.estimate, 1.0 - f.upper, 1.0 - f.lower};
+  const ProportionInterval hi = clopper_pearson(n, rp.failures_upper, confidence);
+  const ProportionInterval lo = clopper_pearson(n, rp.failures_lower, confidence);
+  return {1.0 - rp.failures / static_cast<double>(n), 1.0 - hi.upper, 1.0 - lo.lower};
 }
 
 }  // namespace
@@ -167,6 +201,7 @@ LifeStatistics compute_statistics(const Accumulator& acc, const StatisticsSettin
   st.horizon = acc.horizon();
   st.confidence = settings.confidence;
   st.exact_quantiles = acc.exact();
+  st.sketch_relative_width = acc.sketch().settings().relative_width;
   st.mean_restricted = st.censored > 0;
   const Moments& m = acc.moments();
   st.mean = st.samples > 0 ? m.mean : kNaN;
@@ -181,23 +216,22 @@ LifeStatistics compute_statistics(const Accumulator& acc, const StatisticsSettin
     sorted.assign(acc.failure_lives().begin(), acc.failure_lives().end());
     std::sort(sorted.begin(), sorted.end());
   }
-  for (double p : settings.b_levels) {
-    st.b_lives.push_back(acc.exact()
-                             ? sorted_quantile(sorted, st.samples, st.horizon, p, st.confidence)
-                             : sketch_quantile(acc, p, st.confidence));
-  }
+  for (double p : settings.b_levels) st.b_lives.push_back(life_quantile(acc, p, st.confidence));
   for (double N : settings.reliability_grid) {
     ReliabilityPoint rp;
     rp.flights = N;
     if (acc.exact()) {
-      rp.failures =
-          static_cast<double>(std::upper_bound(sorted.begin(), sorted.end(), N) - sorted.begin());
+      rp.failures_lower = rp.failures_upper = static_cast<std::uint64_t>(
+          std::upper_bound(sorted.begin(), sorted.end(), N) - sorted.begin());
+      rp.failures = static_cast<double>(rp.failures_lower);
     } else {
-      rp.failures = std::round(acc.sketch().rank_of(N));
+      const QuantileSketch::RankBracket b = acc.sketch().rank_of(N);
+      rp.failures = b.estimate;
+      rp.failures_lower = b.lower;
+      rp.failures_upper = b.upper;
     }
     if (N <= st.horizon && st.samples > 0) {
-      rp.reliability =
-          reliability_interval(st.samples, static_cast<std::uint64_t>(rp.failures), st.confidence);
+      rp.reliability = reliability_interval(st.samples, rp, st.confidence);
     }
     st.reliability.push_back(rp);
   }
@@ -218,7 +252,7 @@ TracePoint trace_point(const Accumulator& acc, double confidence) {
   const double z = normal_critical_value(confidence);
   t.mean_lower = t.mean - z * t.se;
   t.mean_upper = t.mean + z * t.se;
-  t.b10 = sketch_quantile(acc, 0.10, confidence);
+  t.b10 = life_quantile(acc, 0.10, confidence);
   return t;
 }
 

@@ -13,7 +13,11 @@
 // The mean is of min(life, H) (restricted mean if anything is censored) with a normal
 // interval mean +- z se.
 // After the exact-storage cap the same estimators run on the quantile sketch: values then
-// carry the sketch's relative error (< relative_width) and bounds use the bin edges outward.
+// carry the sketch's relative error (< relative_width; exact for the zero-life atom and any
+// value alone in its bin) and bounds use the bins' exact extents outward; R(N) then takes the
+// failure count's exact bracket from the sketch (Clopper-Pearson outward from it).
+// life_quantile() is the one B-life estimator: life.b*, the convergence trace, the progress
+// line and the B10 stopping rule all call it.
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -57,7 +61,9 @@ struct LifeQuantile {
 
 struct ReliabilityPoint {
   double flights = 0.0;
-  double failures = 0.0;  // failures with life <= flights (sketch: interpolated)
+  double failures = 0.0;             // failures with life <= flights (sketch: interpolated)
+  std::uint64_t failures_lower = 0;  // exact bracket of that count (equal when exact)
+  std::uint64_t failures_upper = 0;
   std::optional<ProportionInterval> reliability;  // nullopt beyond the horizon
 };
 
@@ -84,8 +90,9 @@ struct LifeStatistics {
   double se = 0.0;
   double mean_lower = 0.0;
   double mean_upper = 0.0;
-  bool mean_restricted = false;  // something censored: the mean is a lower bound of E[life]
-  bool exact_quantiles = true;   // false: quantiles and R(N) from the sketch
+  bool mean_restricted = false;        // something censored: the mean is a lower bound of E[life]
+  bool exact_quantiles = true;         // false: quantiles and R(N) from the sketch
+  double sketch_relative_width = 0.0;  // the sketch's stated accuracy (when !exact_quantiles)
   std::vector<LifeQuantile> b_lives;
   std::vector<ReliabilityPoint> reliability;
   std::array<ModeShare, 2> modes{};  // erosion, clamping
@@ -97,7 +104,14 @@ const LifeQuantile& b_life_at(const LifeStatistics& s, double p);
 // Full statistics (sorts a copy of the stored lives when exact).
 LifeStatistics compute_statistics(const Accumulator& acc, const StatisticsSettings& settings = {});
 
-// Quantile from the accumulator's sketch only: cheap (no sort), used during a run.
+// The B-life of level p of the samples accumulated so far, with its distribution-free bounds:
+// the exact order statistics while every failure life is stored (the zero lives included;
+// found through the sketch's bins and a selection among the stored lives of one bin, O(n), no
+// sort), the sketch's values and extents past the exact-storage cap (from_sketch). The one
+// estimator of life.b*, the convergence trace, run's progress line and the B10 stopping rule.
+LifeQuantile life_quantile(const Accumulator& acc, double p, double confidence);
+
+// Quantile from the accumulator's sketch only (for comparisons and benchmarks).
 LifeQuantile sketch_quantile(const Accumulator& acc, double p, double confidence);
 
 // Quantile from sorted failure lives (ascending), n samples in all (the rest censored at H).

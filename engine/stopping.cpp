@@ -91,7 +91,9 @@ double achieved_precision(const StoppingRule& rule, const Accumulator& acc) {
       return m.standard_error() / m.mean;
     }
     case StopCriterion::b10_relative_half_width: {
-      const LifeQuantile q = sketch_quantile(acc, 0.10, rule.confidence);
+      // life.b10's estimator and bounds; undefined (never met) when B10 is 0 (more than 10 %
+      // zero lives: no relative width), censored, or its upper bound lies beyond the horizon.
+      const LifeQuantile q = life_quantile(acc, 0.10, rule.confidence);
       if (!q.value || !q.upper || !(*q.value > 0.0)) return kInf;
       const double lower = q.lower.value_or(0.0);
       return 0.5 * (*q.upper - lower) / *q.value;

@@ -38,6 +38,8 @@ nlohmann::json b_lives_json(const DistributionFit& f) {
                    {"value", e.value},
                    {"fisher_lower", e.fisher_lower},
                    {"fisher_upper", e.fisher_upper},
+                   {"fisher_lower_rule", to_string(e.fisher_lower_rule)},
+                   {"fisher_upper_rule", to_string(e.fisher_upper_rule)},
                    {"lr_lower", optional_number(e.lr_lower)},
                    {"lr_upper", optional_number(e.lr_upper)}});
   }
@@ -162,6 +164,28 @@ nlohmann::json life_json(const LifeStatistics& s) {
           {"exact_quantiles", s.exact_quantiles}};
 }
 
+nlohmann::json statistics_source_json(const LifeStatistics& s) {
+  nlohmann::json sketch = nlohmann::json::array();
+  if (!s.exact_quantiles) {
+    sketch = {"life.b1", "life.b10", "life.b50", "reliability", "convergence[].b10 (from_sketch)"};
+  }
+  return {{"exact_lives_stored", s.exact_quantiles},
+          {"from_sketch", sketch},
+          {"sketch_relative_width", s.sketch_relative_width},
+          {"exact_always",
+           {"life.mean", "life.sd", "life.se", "failure_modes", "censored_fraction",
+            "failures_by_class", "life_fits.zero_life"}}};
+}
+
+static std::string statistics_source_text(const LifeStatistics& s, std::uint64_t cap) {
+  if (s.exact_quantiles) return {};
+  return fmt::format(
+      "  B-lives and R(N) from the quantile sketch (more than {} failures: exact lives not "
+      "stored): each value within {:.2g} % of the exact order statistic, bounds widened to the "
+      "bins' extents; zero lives, counts and the mean exact; no fits\n",
+      cap, 100.0 * s.sketch_relative_width);
+}
+
 nlohmann::json failure_modes_json(const LifeStatistics& s) {
   const double n = static_cast<double>(std::max<std::uint64_t>(s.samples, 1));
   nlohmann::json modes;
@@ -179,7 +203,8 @@ nlohmann::json quantile_json(const LifeQuantile& q) {
   return {{"value", optional_number(q.value)},
           {"lower", optional_number(q.lower)},
           {"upper", optional_number(q.upper)},
-          {"censored", q.censored}};
+          {"censored", q.censored},
+          {"from_sketch", q.from_sketch}};
 }
 
 LifeStatistics run_statistics(const RunResult& r, double confidence) {
@@ -216,7 +241,14 @@ LifeAnalysis analyze_lives(const RunResult& r, const LifeStatistics& s) {
     a.fits.weibull.family = LifeFamily::weibull;
     a.fits.lognormal.family = LifeFamily::lognormal;
     a.fits.weibull.reason = a.fits.lognormal.reason = why;
+    // The sketch counts the zero lives exactly (its own bin): p0 stays exact.
     a.fits.zero_life.samples = acc.count();
+    a.fits.zero_life.count = acc.sketch().zeros();
+    if (acc.count() > 0) {
+      a.fits.zero_life.interval =
+          clopper_pearson(acc.count(), a.fits.zero_life.count, s.confidence);
+    }
+    a.zero_lives = a.fits.zero_life.count;
     a.kaplan_meier.confidence = s.confidence;
     return a;
   }
@@ -258,6 +290,7 @@ nlohmann::json summary_json(const RunMetadata& meta, const std::vector<Uncertain
                            {"distribution", describe(in.distribution)}});
   }
   j["life"] = life_json(s);
+  j["statistics_source"] = statistics_source_json(s);
   nlohmann::json rel = {{"flights", nlohmann::json::array()},
                         {"R", nlohmann::json::array()},
                         {"lower", nlohmann::json::array()},
@@ -318,6 +351,7 @@ std::string summary_text(const RunMetadata& meta, const std::vector<UncertainInp
   out += fmt::format("  B1    {}\n", quantile_text(b_life_at(s, 0.01)));
   out += fmt::format("  B10   {}\n", quantile_text(b_life_at(s, 0.10)));
   out += fmt::format("  B50   {}\n", quantile_text(b_life_at(s, 0.50)));
+  out += statistics_source_text(s, r.accumulator.settings().exact_storage_cap);
   const double n = static_cast<double>(std::max<std::uint64_t>(s.samples, 1));
   out += fmt::format("failure modes: erosion {:.1f} %, clamping {:.1f} %, censored {:.1f} %\n",
                      100.0 * s.modes[0].share.estimate, 100.0 * s.modes[1].share.estimate,

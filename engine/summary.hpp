@@ -41,6 +41,8 @@ LifeStatistics run_statistics(const RunResult& r, double confidence);
 nlohmann::json quantile_json(const LifeQuantile& q);
 // summary.json's "life" object (statistics that need two samples are null below that).
 nlohmann::json life_json(const LifeStatistics& s);
+// summary.json's "statistics_source": which statistics come from the quantile sketch.
+nlohmann::json statistics_source_json(const LifeStatistics& s);
 // summary.json's "failure_modes" object.
 nlohmann::json failure_modes_json(const LifeStatistics& s);
 

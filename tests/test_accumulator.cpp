@@ -73,9 +73,68 @@ TEST_CASE("sketch quantiles are within the documented relative bin width", "[acc
   CHECK(s.value_at_rank(1).value == 0.0);         // the minimum is kept exactly
   CHECK(s.value_at_rank(x.size()).value == 3e9);  // and the maximum
   CHECK(s.bins() == 20734);                       // ceil(ln(1e9) / ln(1.001)) = ceil(20733.63)
-  // rank_of inverts value_at_rank to within one bin's count.
+  // rank_of inverts value_at_rank to within one bin's count, and its bracket holds the count.
   const double v = x[499999];
-  CHECK(std::abs(s.rank_of(v) - 500000.0) <= static_cast<double>(s.count_in(s.bin_of(v))));
+  const auto rank = s.rank_of(v);
+  CHECK(std::abs(rank.estimate - 500000.0) <= static_cast<double>(s.count_in(s.bin_of(v))));
+  const auto exact_rank =
+      static_cast<std::uint64_t>(std::upper_bound(x.begin(), x.end(), v) - x.begin());
+  CHECK(rank.lower <= exact_rank);
+  CHECK(exact_rank <= rank.upper);
+}
+
+TEST_CASE("the sketch carries point masses exactly", "[acc][sketch]") {
+  // A life sample with atoms: 10.5 % zeros (failures at installation), whole-flight ties (1,
+  // 2, 37, 250 and 4000 flights, as sticking failures are) and continuous lognormal lives
+  // around them. Every rank and every R(N) is checked against the sorted values (exact): a
+  // rank in a bin of equal values, or at a bin's min or max, is exact; every other value lies
+  // in its bracket and within the relative width; rank_of's bracket holds the exact count.
+  auto x = draw(boost::math::lognormal_distribution<>(std::log(3000.0), 1.2), 12, 40000);
+  for (int k = 0; k < 4700; ++k) x.push_back(0.0);
+  for (double tie : {1.0, 2.0, 37.0, 250.0, 4000.0}) {
+    for (int k = 0; k < 700; ++k) x.push_back(tie);
+  }
+  QuantileSketch s;
+  for (double v : x) s.add(v);
+  std::sort(x.begin(), x.end());
+  CHECK(s.zeros() == 4700);
+  const double width = s.settings().relative_width;
+  std::size_t exact_ranks = 0;
+  for (std::size_t k = 1; k <= x.size(); k += 7) {
+    const auto r = s.value_at_rank(k);
+    const double truth = x[k - 1];
+    INFO("rank " << k << " exact " << truth << " sketch " << r.value);
+    REQUIRE(r.lower <= truth);
+    REQUIRE(truth <= r.upper);
+    if (r.lower == r.upper) {
+      REQUIRE(r.value == truth);
+      ++exact_ranks;
+    }
+    if (truth == 0.0) REQUIRE(r.value == 0.0);  // the zero-life atom
+    REQUIRE(std::abs(r.value - truth) <= width * truth);
+  }
+  // The zeros and the ties below ~1000 flights (bins narrower than a flight) are all exact.
+  CHECK(exact_ranks >= (4700 + 4 * 700) / 7);
+  for (double N : {0.0, 0.5, 1.0, 1.5, 2.0, 37.0, 249.9, 250.0, 3999.0, 4000.0, 12345.6, 1e6}) {
+    const auto b = s.rank_of(N);
+    const auto truth =
+        static_cast<std::uint64_t>(std::upper_bound(x.begin(), x.end(), N) - x.begin());
+    INFO("N " << N << " exact count " << truth << " bracket " << b.lower << "-" << b.upper);
+    CHECK(b.lower <= truth);
+    CHECK(truth <= b.upper);
+    CHECK(static_cast<double>(b.lower) <= b.estimate);
+    CHECK(b.estimate <= static_cast<double>(b.upper));
+  }
+  // At an atom alone in its bin the count is exact (all of the tie is <= N): the zeros and
+  // the ties at 1, 2 and 37 flights (~0.02 lognormal lives expected in 37's bin, 37 / 1000
+  // flights wide; 250's bin holds some).
+  for (double N : {0.0, 1.0, 2.0, 37.0}) {
+    const auto b = s.rank_of(N);
+    const auto truth =
+        static_cast<std::uint64_t>(std::upper_bound(x.begin(), x.end(), N) - x.begin());
+    CHECK(b.lower == truth);
+    CHECK(b.upper == truth);
+  }
 }
 
 TEST_CASE("sketches merge exactly", "[acc][sketch]") {
@@ -137,6 +196,119 @@ TEST_CASE("exact storage cap switches to the sketch, merging equals sequential",
     CHECK(*sketched.b_lives[k].value == Approx(*exact.b_lives[k].value).epsilon(1e-3));
     CHECK(*sketched.b_lives[k].lower <= *exact.b_lives[k].lower);
     CHECK(*sketched.b_lives[k].upper >= *exact.b_lives[k].upper);
+  }
+}
+
+namespace {
+
+// A run-like sample: 10.5 % zero lives, sticking failures in whole flights, fractional erosion
+// lives, 8 % censored at the horizon H = 30,000 flights; in index order (seeded).
+std::vector<SampleResult> mixed_lives(std::size_t n) {
+  const boost::math::lognormal_distribution<> erosion(std::log(9000.0), 0.9);
+  const auto u = draw(boost::math::exponential_distribution<>(1.0), 13, n);
+  const auto e = draw(erosion, 14, n);
+  std::vector<SampleResult> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v = u[i];  // Exp(1): P(v < 0.111) = 0.105
+    if (v < 0.11093) {
+      out.push_back({0.0, FailureMode::clamping, false, 7});
+    } else if (v < 0.8) {
+      out.push_back({std::floor(50.0 * v * v * v * 300.0), FailureMode::clamping, false, 8});
+    } else if (e[i] < 30000.0) {
+      out.push_back({e[i], FailureMode::erosion, false, 7});
+    } else {
+      out.push_back({30000.0, FailureMode::none, true, 7});
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("past the storage cap every statistic matches the exact run to the sketch accuracy",
+          "[acc][stats]") {
+  // The same 20,000 samples into an exact accumulator and one capped at 1000 failures: the
+  // zero lives, R(0) and every B-life that is 0 agree exactly, every other B-life to the
+  // relative width with bounds outward, every R(N) interval contains the exact one.
+  const auto samples = mixed_lives(20000);
+  Accumulator exact({30000.0, 10'000'000, {}}), capped({30000.0, 1000, {}});
+  for (const SampleResult& r : samples) {
+    exact.add(r);
+    capped.add(r);
+  }
+  REQUIRE(exact.exact());
+  REQUIRE(!capped.exact());
+  CHECK(capped.sketch().zeros() == exact.sketch().zeros());
+  const auto zeros = static_cast<std::uint64_t>(
+      std::count(exact.failure_lives().begin(), exact.failure_lives().end(), 0.0));
+  CHECK(capped.sketch().zeros() == zeros);
+  CHECK(static_cast<double>(zeros) / 20000.0 == Approx(0.105).margin(0.01));
+  StatisticsSettings set;
+  set.b_levels = {0.01, 0.05, 0.10, 0.11, 0.2, 0.3, 0.5, 0.7, 0.9, 0.95};
+  set.reliability_grid = {0.0, 1.0, 10.0, 99.0, 100.0, 1234.5, 5000.0, 9000.0, 29999.0, 30000.0};
+  const LifeStatistics a = compute_statistics(exact, set);
+  const LifeStatistics b = compute_statistics(capped, set);
+  CHECK(a.exact_quantiles);
+  CHECK(!b.exact_quantiles);
+  const double width = b.sketch_relative_width;
+  CHECK(width == 1e-3);
+  for (std::size_t k = 0; k < a.b_lives.size(); ++k) {
+    const LifeQuantile& qa = a.b_lives[k];
+    const LifeQuantile& qb = b.b_lives[k];
+    INFO("B" << 100 * qa.p << " exact " << qa.value.value_or(-1) << " sketch "
+             << qb.value.value_or(-1));
+    CHECK(qb.from_sketch);
+    CHECK(qa.ranks == qb.ranks);
+    CHECK(qa.censored == qb.censored);
+    CHECK(qa.upper_censored == qb.upper_censored);
+    if (!qa.value) continue;
+    REQUIRE(qb.value);
+    if (*qa.value == 0.0) CHECK(*qb.value == 0.0);
+    CHECK(std::abs(*qb.value - *qa.value) <= width * *qa.value);
+    CHECK(qb.lower.value_or(0.0) <= qa.lower.value_or(0.0));
+    if (qa.lower) CHECK(*qb.lower >= *qa.lower / (1.0 + width));
+    if (qa.upper) {
+      REQUIRE(qb.upper);
+      CHECK(*qb.upper >= *qa.upper);
+      CHECK(*qb.upper <= *qa.upper * (1.0 + width));
+    }
+  }
+  CHECK(*b_life_at(b, 0.10).value == 0.0);  // p0 = 10.5 % > 10 %: B10 = 0, not a short life
+  for (std::size_t k = 0; k < a.reliability.size(); ++k) {
+    const auto& ra = a.reliability[k];
+    const auto& rb = b.reliability[k];
+    INFO("R(" << ra.flights << ")");
+    REQUIRE(ra.reliability);
+    REQUIRE(rb.reliability);
+    CHECK(rb.failures_lower <= ra.failures_lower);
+    CHECK(ra.failures_lower <= rb.failures_upper);
+    CHECK(rb.reliability->lower <= ra.reliability->lower + 1e-15);
+    CHECK(rb.reliability->upper >= ra.reliability->upper - 1e-15);
+    CHECK(rb.reliability->lower <= rb.reliability->estimate);
+    CHECK(rb.reliability->estimate <= rb.reliability->upper);
+  }
+  // R(0) = 1 - p0 exactly.
+  CHECK(b.reliability[0].reliability->estimate == a.reliability[0].reliability->estimate);
+  CHECK(b.reliability[0].reliability->lower == a.reliability[0].reliability->lower);
+  CHECK(b.reliability[0].reliability->upper == a.reliability[0].reliability->upper);
+  // life_quantile is the same estimator: exact (order statistics) and sketch paths.
+  for (double p : set.b_levels) {
+    CHECK(life_quantile(exact, p, 0.90) == b_life_at(a, p));
+    CHECK(life_quantile(capped, p, 0.90) == b_life_at(b, p));
+  }
+}
+
+TEST_CASE("life_quantile equals the sorted order statistics", "[stats]") {
+  // The selection through the sketch's bins against a full sort, at every 1 % level.
+  const auto samples = mixed_lives(7000);
+  Accumulator acc({30000.0, 10'000'000, {}});
+  for (const SampleResult& r : samples) acc.add(r);
+  std::vector<double> sorted(acc.failure_lives().begin(), acc.failure_lives().end());
+  std::sort(sorted.begin(), sorted.end());
+  for (int k = 1; k < 100; ++k) {
+    const double p = k / 100.0;
+    const LifeQuantile q = life_quantile(acc, p, 0.90);
+    CHECK(q == sorted_quantile(sorted, acc.count(), acc.horizon(), p, 0.90));
   }
 }
 

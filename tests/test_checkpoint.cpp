@@ -204,11 +204,12 @@ TEST_CASE("a resumed run equals the uninterrupted run bit for bit", "[checkpoint
   };
   // Fixed N (20,003: a partial last batch), exact storage and past a cap of 2,000 failures
   // (the switch to the sketch happens before, at or after the resume point), and both
-  // stopping targets (their check schedules must be restored).
+  // stopping targets (their check schedules must be restored; B10 to 0.015 stops after the
+  // third checkpoint).
   const std::vector<Case> cases = {{StoppingRule::fixed(20003), 10'000'000},
                                    {StoppingRule::fixed(20003), 2000},
                                    {StoppingRule::mean_se(0.005, 200000), 10'000'000},
-                                   {StoppingRule::b10_half_width(0.02, 200000), 10'000'000}};
+                                   {StoppingRule::b10_half_width(0.015, 200000), 10'000'000}};
   for (const Case& c : cases) {
     RunSettings base = settings(c.rule, 1);
     base.exact_storage_cap = c.cap;
@@ -217,6 +218,7 @@ TEST_CASE("a resumed run equals the uninterrupted run bit for bit", "[checkpoint
     two.threads = 2;
     check_identical(full1, run_samples(two, kEval, kPlan));
     const std::vector<PipelineState> states = checkpoints_of(base, 1500);
+    INFO("stopped at " << full1.accumulator.count());
     REQUIRE(states.size() >= 3);
     for (const std::size_t k : {std::size_t{0}, states.size() / 2, states.size() - 1}) {
       for (const int threads : {1, 2}) {  // same and different thread count as the first half

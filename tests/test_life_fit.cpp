@@ -11,6 +11,7 @@
 
 #include "distributions/goodness_of_fit.hpp"
 #include "engine/life_fit.hpp"
+#include "engine/life_fit_detail.hpp"
 #include "engine/random_streams.hpp"
 
 using namespace servolife;
@@ -367,4 +368,133 @@ TEST_CASE("likelihood-ratio coverage of B10 and the shape on small censored samp
   INFO("B10 covered " << b10_covered << ", shape covered " << shape_covered << " of 400");
   CHECK(std::abs(b10_covered / double(kReps) - 0.90) < 0.045);
   CHECK(std::abs(shape_covered / double(kReps) - 0.90) < 0.045);
+}
+
+namespace {
+
+// G's quantile written out (independent of detail::standard_quantile): Weibull
+// eta (-ln(1 - q))^(1/beta), lognormal exp(mu + sigma Phi^-1(q)).
+double g_quantile(LifeFamily f, double u, double b, double q) {
+  if (f == LifeFamily::weibull) return std::exp(u) * std::pow(-std::log1p(-q), b);
+  return std::exp(u + b * boost::math::quantile(boost::math::normal_distribution<>(), q));
+}
+
+// dw/dq written out: Weibull w = ln(-ln(1 - q)), lognormal w = Phi^-1(q).
+double g_slope(LifeFamily f, double q) {
+  if (f == LifeFamily::weibull) return 1.0 / ((1.0 - q) * -std::log1p(-q));
+  const boost::math::normal_distribution<> N;
+  return 1.0 / boost::math::pdf(N, boost::math::quantile(N, q));
+}
+
+detail::FitCore core(double u, double b, double var_u, double var_s, double cov) {
+  detail::FitCore c;
+  c.u = u;
+  c.b = b;
+  c.var_u = var_u;
+  c.var_s = var_s;
+  c.cov_us = cov;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("mixture Fisher bounds with G known are p0's Clopper-Pearson interval through q",
+          "[life_fit]") {
+  // G's covariance 0: the only uncertainty is p0's, so B_p's interval is exactly
+  // [G^-1(q(p0_upper)), G^-1(q(p0_lower))] with q(p0) = (p - p0) / (1 - p0), 0 where q <= 0
+  // (an analytic case: q is monotone in p0). p0 = 210 / 2000, 90 % CP about [0.094, 0.117].
+  const double z = normal_critical_value(0.90);
+  const ZeroLifeFraction zero{210, 2000, clopper_pearson(2000, 210, 0.90)};
+  const double p0 = 0.105, lo = zero.interval.lower, hi = zero.interval.upper;
+  for (const LifeFamily f : {LifeFamily::weibull, LifeFamily::lognormal}) {
+    const double u = std::log(1000.0), b = 1.0 / 1.5;
+    const detail::FitCore c = core(u, b, 0.0, 0.0, 0.0);
+    for (double p : {0.05, 0.09, 0.1, 0.105, 0.106, 0.11, 0.12, 0.15, 0.3, 0.5, 0.9}) {
+      INFO(to_string(f) << " p " << p);
+      const BLifeEstimate e = detail::fisher_b_life(f, c, 0.0, zero, p, z);
+      const auto q = [&](double p0v) { return (p - p0v) / (1.0 - p0v); };
+      const double upper = q(lo) > 0.0 ? g_quantile(f, u, b, q(lo)) : 0.0;
+      const double lower = q(hi) > 0.0 ? g_quantile(f, u, b, q(hi)) : 0.0;
+      CHECK(e.fisher_upper == Approx(upper).epsilon(1e-12));
+      CHECK(e.fisher_lower == Approx(lower).epsilon(1e-12));
+      CHECK(e.value == Approx(p > p0 ? g_quantile(f, u, b, q(p0)) : 0.0).epsilon(1e-12));
+      CHECK(e.fisher_upper_rule == (p <= lo   ? FisherRule::zero
+                                    : p <= p0 ? FisherRule::g_at_p0_limit
+                                              : FisherRule::combined));
+      CHECK(e.fisher_lower_rule == (p <= hi ? FisherRule::zero : FisherRule::combined));
+    }
+  }
+}
+
+TEST_CASE("mixture Fisher bounds match the delta method where it is linear", "[life_fit]") {
+  // n = 10^6, p0 = 0.1 (sd 3e-4): at p = 0.5 the delta method's variance of ln B_p,
+  // Var_G + (b w'(q) dq/dp0)^2 p0 (1 - p0) / n with dq/dp0 = -(1 - p) / (1 - p0)^2, is exact
+  // to O(sd). G's covariance is chosen so that the p0 term is at least half of G's, so a p0
+  // term off by 30 % moves the half-width by > 5 %: the check is to 1 %.
+  const double z = normal_critical_value(0.90);
+  const ZeroLifeFraction zero{100000, 1000000, clopper_pearson(1000000, 100000, 0.90)};
+  const double p0 = 0.1, n = 1e6;
+  for (const LifeFamily f : {LifeFamily::weibull, LifeFamily::lognormal}) {
+    const double u = std::log(1000.0), b = 1.0 / 1.5;
+    const detail::FitCore c = core(u, b, 1e-7, 1e-7, 2e-8);
+    for (double p : {0.3, 0.5}) {
+      INFO(to_string(f) << " p " << p);
+      const double q = (p - p0) / (1.0 - p0);
+      const double w = f == LifeFamily::weibull ? std::log(-std::log1p(-q))
+                                                : std::log(g_quantile(f, 0.0, 1.0, q));
+      const double g = w * b;
+      const double var_g = 1e-7 + 2.0 * g * 2e-8 + g * g * 1e-7;
+      const double slope = b * g_slope(f, q) * (-(1.0 - p) / ((1.0 - p0) * (1.0 - p0)));
+      const double var_p0 = slope * slope * p0 * (1.0 - p0) / n;
+      CHECK(var_p0 > 0.5 * var_g);
+      const double half = z * std::sqrt(var_g + var_p0);
+      const double x = g_quantile(f, u, b, q);
+      const BLifeEstimate e = detail::fisher_b_life(f, c, 0.0, zero, p, z);
+      CHECK(e.value == Approx(x).epsilon(1e-12));
+      CHECK(std::log(e.fisher_upper / x) == Approx(half).epsilon(0.01));
+      CHECK(std::log(x / e.fisher_lower) == Approx(half).epsilon(0.01));
+      CHECK(e.fisher_upper_rule == FisherRule::combined);
+      CHECK(e.fisher_lower_rule == FisherRule::combined);
+    }
+  }
+}
+
+TEST_CASE("mixture Fisher bounds are finite, monotone in p and continuous across p0",
+          "[life_fit]") {
+  // A 2000-sample-like fit (p0 = 0.105, G's covariance of that size): every bound on a fine
+  // grid of p is finite and non-decreasing in p; at p0 and at p0's limits the bounds join.
+  const double z = normal_critical_value(0.90);
+  const ZeroLifeFraction zero{210, 2000, clopper_pearson(2000, 210, 0.90)};
+  const double p0 = 0.105;
+  for (const LifeFamily f : {LifeFamily::weibull, LifeFamily::lognormal}) {
+    INFO(to_string(f));
+    const detail::FitCore c = core(std::log(17000.0), 0.8, 6e-4, 5e-4, 1e-4);
+    double last_lower = 0.0, last_upper = 0.0;
+    for (int k = 1; k < 1000; ++k) {
+      const double p = k / 1000.0;
+      const BLifeEstimate e = detail::fisher_b_life(f, c, 0.0, zero, p, z);
+      INFO("p " << p << " [" << e.fisher_lower << ", " << e.fisher_upper << "]");
+      REQUIRE(std::isfinite(e.fisher_upper));
+      REQUIRE(e.fisher_lower <= e.value);
+      REQUIRE(e.value <= e.fisher_upper);
+      REQUIRE(e.fisher_lower >= last_lower);
+      REQUIRE(e.fisher_upper >= last_upper);
+      last_lower = e.fisher_lower;
+      last_upper = e.fisher_upper;
+    }
+    // Across p0 the upper bound joins G^-1(q(p0_lower)) (the combined rule's limit, slowly:
+    // the gap falls like 1 / ln(1 / (p - p0))).
+    const BLifeEstimate below = detail::fisher_b_life(f, c, 0.0, zero, p0 - 1e-9, z);
+    const BLifeEstimate above = detail::fisher_b_life(f, c, 0.0, zero, p0 + 1e-9, z);
+    CHECK(above.fisher_upper == Approx(below.fisher_upper).epsilon(2e-3));
+    CHECK(above.fisher_lower == 0.0);
+    // At p0's limits a bound leaves 0 continuously (G^-1(q) -> 0 as q -> 0).
+    const double eps = 1e-12, scale = std::exp(c.u);
+    CHECK(detail::fisher_b_life(f, c, 0.0, zero, zero.interval.lower, z).fisher_upper == 0.0);
+    CHECK(detail::fisher_b_life(f, c, 0.0, zero, zero.interval.lower + eps, z).fisher_upper <
+          0.01 * scale);
+    CHECK(detail::fisher_b_life(f, c, 0.0, zero, zero.interval.upper, z).fisher_lower == 0.0);
+    CHECK(detail::fisher_b_life(f, c, 0.0, zero, zero.interval.upper + eps, z).fisher_lower <
+          0.01 * scale);
+  }
 }

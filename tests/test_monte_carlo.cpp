@@ -17,7 +17,9 @@
 
 #include "engine/config.hpp"
 #include "engine/model_setup.hpp"
+#include "engine/progress.hpp"
 #include "engine/run_setup.hpp"
+#include "engine/summary.hpp"
 #include "models/class_life.hpp"
 
 using namespace servolife;
@@ -48,10 +50,28 @@ std::string single_class_config(const std::string& extra, int particles) {
          "\nclamping_particles = " + std::to_string(particles) + "\n" + extra;
 }
 
-RunResult run(const Config& c, RunOverrides o) {
+RunResult run(const Config& c, RunOverrides o, ProgressSink* progress = nullptr) {
   const PreparedRun r = prepare_run(c, o);
-  return execute_run(r, nullptr);
+  return execute_run(r, progress);
 }
+
+// uq-baseline with its text edited (each `from` must occur).
+std::string uq_with(std::initializer_list<std::pair<const char*, const char*>> edits) {
+  std::string text = kUq;
+  for (auto [from, to] : edits) {
+    REQUIRE(text.find(from) != std::string::npos);
+    text.replace(text.find(from), std::string(from).size(), to);
+  }
+  return text;
+}
+
+// Every progress update of a run (always due).
+struct Recorder final : ProgressSink {
+  std::vector<ProgressUpdate> updates;
+  bool due(double) override { return true; }
+  void update(const ProgressUpdate& u) override { updates.push_back(u); }
+  void finish(const ProgressUpdate& u) override { updates.push_back(u); }
+};
 
 }  // namespace
 
@@ -196,4 +216,146 @@ TEST_CASE("a stopping target is met when reported as met", "[monte_carlo]") {
   const auto& m = r.accumulator.moments();
   CHECK(m.standard_error() / m.mean <= 0.01);
   CHECK(m.n < 200000);
+}
+
+TEST_CASE("past the exact-storage cap uq-baseline keeps its zero lives and its statistics",
+          "[monte_carlo][sketch]") {
+  // 5,000 samples with exact_storage_cap = 1000 against the exact run of the same samples
+  // (same seed, default cap): p0 ~ 0.105 so B10 = 0 and R(0) = 1 - p0 exactly; every other
+  // B-life within the sketch's relative width with its bounds outward; the summary names
+  // the statistics that come from the sketch.
+  const Config capped_config = load_config_string(
+      uq_with({{"samples = 20000", "samples = 5000\nexact_storage_cap = 1000"}}), "capped.toml");
+  const Config exact_config =
+      load_config_string(uq_with({{"samples = 20000", "samples = 5000"}}), "exact.toml");
+  const RunResult capped = run(capped_config, {});
+  const RunResult exact = run(exact_config, {});
+  REQUIRE(!capped.accumulator.exact());
+  REQUIRE(exact.accumulator.exact());
+  const LifeStatistics a = run_statistics(exact, 0.90);
+  const LifeStatistics b = run_statistics(capped, 0.90);
+  const LifeAnalysis la = analyze_lives(exact, a);
+  const LifeAnalysis lb = analyze_lives(capped, b);
+  CHECK(lb.fits.zero_life.count == la.fits.zero_life.count);
+  CHECK(lb.fits.zero_life.interval.estimate == la.fits.zero_life.interval.estimate);
+  CHECK(lb.fits.zero_life.interval.lower == la.fits.zero_life.interval.lower);
+  CHECK(la.fits.zero_life.interval.estimate == Approx(0.105).margin(0.015));
+  REQUIRE(a.reliability.front().flights == 0.0);
+  REQUIRE(b.reliability.front().flights == 0.0);
+  CHECK(b.reliability.front().reliability->estimate == a.reliability.front().reliability->estimate);
+  CHECK(b.reliability.front().reliability->estimate == Approx(0.895).margin(0.015));
+  const double width = b.sketch_relative_width;
+  for (std::size_t k = 0; k < a.b_lives.size(); ++k) {
+    const LifeQuantile& qa = a.b_lives[k];
+    const LifeQuantile& qb = b.b_lives[k];
+    INFO("B" << 100 * qa.p);
+    REQUIRE(qa.value);
+    REQUIRE(qb.value);
+    CHECK(qb.from_sketch);
+    if (*qa.value == 0.0) CHECK(*qb.value == 0.0);
+    CHECK(std::abs(*qb.value - *qa.value) <= width * *qa.value);
+    CHECK(qb.lower.value_or(0.0) <= qa.lower.value_or(0.0));
+    CHECK(qb.lower.value_or(0.0) >= qa.lower.value_or(0.0) / (1.0 + width));
+    REQUIRE(qa.upper);
+    REQUIRE(qb.upper);
+    CHECK(*qb.upper >= *qa.upper);
+    CHECK(*qb.upper <= *qa.upper * (1.0 + width));
+  }
+  CHECK(*b_life_at(b, 0.10).value == 0.0);  // main reported 0.94 [0, 1]
+  // Every R(N) of the capped run's grid: its interval holds the exact run's at that N.
+  StatisticsSettings grid;
+  for (const auto& rp : b.reliability) grid.reliability_grid.push_back(rp.flights);
+  const LifeStatistics a_on_b = compute_statistics(exact.accumulator, grid);
+  for (std::size_t k = 0; k < b.reliability.size(); ++k) {
+    INFO("R(" << b.reliability[k].flights << ")");
+    REQUIRE(a_on_b.reliability[k].reliability);
+    REQUIRE(b.reliability[k].reliability);
+    CHECK(b.reliability[k].reliability->lower <= a_on_b.reliability[k].reliability->lower);
+    CHECK(b.reliability[k].reliability->upper >= a_on_b.reliability[k].reliability->upper);
+  }
+  const nlohmann::json source = statistics_source_json(b);
+  CHECK(source["exact_lives_stored"] == false);
+  CHECK(source["from_sketch"].size() == 5);
+  CHECK(source["sketch_relative_width"] == 1e-3);
+  CHECK(statistics_source_json(a)["from_sketch"].empty());
+  CHECK(quantile_json(b_life_at(b, 0.5))["from_sketch"] == true);
+  const std::string text = summary_text({}, {}, capped, b, lb);
+  CHECK(text.find("from the quantile sketch (more than 1000 failures") != std::string::npos);
+  CHECK(text.find("p0 = 0.00 %") == std::string::npos);
+}
+
+TEST_CASE("trace, progress line and B10 stopping rule use life.b10's estimator",
+          "[monte_carlo][stopping]") {
+  // uq-baseline, 20,000 samples: B10 = 0 [0, 0] (p0 ~ 10.4 % and its lower bound > 10 %).
+  // The last convergence point and the last progress update equal life.b10, bounds included;
+  // every trace point is life_quantile's (order statistics: a life of 0 or a sampled life,
+  // never an interpolated value in (0, 1) flight).
+  const Config c = load_config_string(kUq, "uq-baseline.toml");
+  Recorder progress;
+  const RunResult r = run(c, {}, &progress);
+  const LifeStatistics st = run_statistics(r, 0.90);
+  const LifeQuantile& b10 = b_life_at(st, 0.10);
+  REQUIRE(b10.value);
+  CHECK(*b10.value == 0.0);
+  CHECK(b10.upper.value_or(-1.0) == 0.0);
+  REQUIRE(!r.trace.empty());
+  CHECK(r.trace.back().samples == 20000);
+  CHECK(r.trace.back().b10 == b10);
+  for (const TracePoint& t : r.trace) {
+    INFO("trace at " << t.samples);
+    CHECK(!t.b10.from_sketch);
+    if (t.b10.value) CHECK((*t.b10.value == 0.0 || *t.b10.value >= 1.0));
+  }
+  REQUIRE(!progress.updates.empty());
+  const ProgressUpdate& last = progress.updates.back();
+  CHECK(last.b10 == b10.value);
+  CHECK(last.b10_lower == b10.lower);
+  CHECK(last.b10_upper == b10.upper);
+  CHECK(format_progress(last).find("B10 0 [0, 0]") != std::string::npos);
+
+  // The B10 rule (target 0.6) on the same config: B10 = 0 has no relative half-width, so the
+  // target is never met on it: the run goes to its maximum and says so.
+  const Config stop = load_config_string(
+      uq_with({{"target_rel_halfwidth_b10 = 0.0", "target_rel_halfwidth_b10 = 0.6"},
+               {"max_samples = 0", "max_samples = 20000"},
+               {"samples = 20000", "samples = 4096"}}),
+      "stop-b10.toml");
+  const RunResult rs = run(stop, {});
+  CHECK(rs.stop_reason == StopReason::max_samples);
+  CHECK(rs.accumulator.count() == 20000);
+}
+
+TEST_CASE("uq-baseline seed 21: the mixture B10's Fisher bounds are finite and near LR",
+          "[monte_carlo][life_fit]") {
+  // run configs/uq-baseline.toml --samples 2000 --seed 21: p = 0.10 lies just above p0, inside
+  // p0's Clopper-Pearson interval, where the delta method's Fisher upper bound was 2.39e9
+  // flights against the likelihood-ratio bound's 486. The bounds, their rules, and B50 (far
+  // from p0: Fisher and LR both valid) against LR.
+  const Config c = load_config_string(kUq, "uq-baseline.toml");
+  const RunResult r = run(c, {2000, 21, {}, {}});
+  const LifeStatistics st = run_statistics(r, 0.90);
+  const LifeAnalysis a = analyze_lives(r, st);
+  const auto& z = a.fits.zero_life.interval;
+  REQUIRE(a.fits.weibull.fitted);
+  const BLifeEstimate& b10 = a.fits.weibull.b_lives[1];
+  INFO("p0 " << z.estimate << " [" << z.lower << ", " << z.upper << "]; B10 " << b10.value
+             << " Fisher [" << b10.fisher_lower << ", " << b10.fisher_upper << "] LR ["
+             << b10.lr_lower.value_or(-1) << ", " << b10.lr_upper.value_or(-1) << "]");
+  REQUIRE(z.estimate < 0.10);
+  REQUIRE(0.10 <= z.upper);
+  CHECK(b10.fisher_lower == 0.0);
+  CHECK(b10.fisher_lower_rule == FisherRule::zero);
+  CHECK(b10.fisher_upper_rule == FisherRule::combined);
+  REQUIRE(b10.lr_upper);
+  CHECK(b10.fisher_upper == Approx(*b10.lr_upper).epsilon(0.05));  // 489.1 vs 486.4
+  CHECK(b10.fisher_upper < *b_life_at(st, 0.10).upper);            // the order statistic's 894
+  for (const DistributionFit* f : {&a.fits.weibull, &a.fits.lognormal}) {
+    const BLifeEstimate& b50 = f->b_lives[2];
+    INFO(to_string(f->family) << " B50 Fisher [" << b50.fisher_lower << ", " << b50.fisher_upper
+                              << "]");
+    REQUIRE(b50.lr_lower);
+    REQUIRE(b50.lr_upper);
+    CHECK(b50.fisher_lower == Approx(*b50.lr_lower).epsilon(0.02));
+    CHECK(b50.fisher_upper == Approx(*b50.lr_upper).epsilon(0.02));
+  }
 }
