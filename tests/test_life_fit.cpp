@@ -498,3 +498,47 @@ TEST_CASE("mixture Fisher bounds are finite, monotone in p and continuous across
           0.01 * scale);
   }
 }
+
+TEST_CASE("mixture Fisher bounds near p0: coverage by parametric simulation", "[life_fit]") {
+  // 400 simulated runs of n = 2000 from a known mixture, p0 = 0.10 and G = Weibull(beta 1.2,
+  // eta 17,000): zero lives ~ Bin(n, p0), the others from G. Each 90 % bound must cover the
+  // true B_p = G^-1((p - p0) / (1 - p0)) one-sidedly in >= 95 % - 3 binomial sd (0.011) of the
+  // runs, at levels just above p0 (inside its Clopper-Pearson interval, where the delta method
+  // gave ~1e9 flights) and far from it; and the upper bound is not so wide that it never
+  // misses (<= 99.5 %; measured 95-97.5 %).
+  const boost::math::weibull_distribution<double> G(1.2, 17000.0);
+  const double p0 = 0.10;
+  const std::vector<double> levels{0.102, 0.105, 0.11, 0.12, 0.15, 0.3};
+  FitSettings s = settings();
+  s.likelihood_ratio = false;
+  s.b_levels = levels;
+  std::vector<int> upper_ok(levels.size()), lower_ok(levels.size());
+  constexpr int kRuns = 400;
+  for (int rep = 0; rep < kRuns; ++rep) {
+    std::vector<double> positive;
+    std::uint64_t zeros = 0;
+    for (std::uint64_t i = 0; i < 2000; ++i) {
+      SampleRng rng = make_rng(5000 + rep, i, Stream::parameters);
+      if (uniform_open(rng) < p0) {
+        ++zeros;
+      } else {
+        positive.push_back(boost::math::quantile(G, uniform_open(rng)));
+      }
+    }
+    const ZeroLifeFraction zero{zeros, 2000, clopper_pearson(2000, zeros, 0.90)};
+    const DistributionFit w = fit_distribution(LifeFamily::weibull, make_lives(positive), zero, s);
+    REQUIRE(w.fitted);
+    for (std::size_t k = 0; k < levels.size(); ++k) {
+      const double truth = boost::math::quantile(G, (levels[k] - p0) / (1.0 - p0));
+      REQUIRE(std::isfinite(w.b_lives[k].fisher_upper));
+      upper_ok[k] += truth <= w.b_lives[k].fisher_upper;
+      lower_ok[k] += w.b_lives[k].fisher_lower <= truth;
+    }
+  }
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    INFO("p " << levels[k] << " upper covers " << upper_ok[k] << ", lower " << lower_ok[k]);
+    CHECK(upper_ok[k] >= 0.917 * kRuns);
+    CHECK(lower_ok[k] >= 0.917 * kRuns);
+    CHECK(upper_ok[k] <= 0.995 * kRuns);
+  }
+}
