@@ -1,7 +1,11 @@
 #include "engine/cli.hpp"
 
+#include <algorithm>
 #include <exception>
 #include <iostream>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -32,6 +36,65 @@ void register_commands(CLI::App& app) {
   register_bench_command(app);
 }
 
+namespace {
+
+// Options renamed for one grammar: the old spelling is an error naming the new one (never a
+// silent alias: --current was in A, --current-mA is in mA).
+struct RenamedOption {
+  const char* command;
+  const char* old_name;
+  const char* new_name;
+  const char* why;
+};
+constexpr RenamedOption kRenamed[] = {
+    {"step", "--current", "--current-mA", "the step current in mA, as demand.current_mA"},
+    {"sensitivity", "--current", "--current-mA", "the step current in mA, as demand.current_mA"},
+    {"sensitivity", "--params", "--param", "one name for the parameter option of every command"},
+    {"elasticity", "--params", "--param", "one name for the config-path option of every command"},
+    {"require", "--vary", "--param", "one name for the config-path option of every command"},
+    {"sobol", "--base", "--samples", "one name for the sample count of every command"},
+};
+
+// Before CLI11 sees the arguments: an unknown command (even with --help after it) and an old
+// option name are errors, not the main help or a confusing parse.
+void check_arguments(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2) return;
+  const std::string command = argv[1];
+  if (command.empty() || command.front() == '-') return;
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    names.push_back(sub->get_name());
+  }
+  if (std::find(names.begin(), names.end(), command) == names.end()) {
+    throw InputError(
+        fmt::format("unknown command '{}'; commands: {}", command, fmt::join(names, ", ")));
+  }
+  for (int i = 2; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    if (arg == "--") break;
+    for (const RenamedOption& r : kRenamed) {
+      const std::string_view old = r.old_name;
+      if (command != r.command) continue;
+      if (arg == old ||
+          (arg.size() > old.size() && arg.substr(0, old.size()) == old && arg[old.size()] == '=')) {
+        throw InputError(
+            fmt::format("{} {}: {} is now {} ({})", command, arg, old, r.new_name, r.why));
+      }
+    }
+  }
+}
+
+// A CLI11 parse error (a missing required option, an unexpected argument) in servolife's
+// format: one line naming the command, then where to look.
+std::string parse_error_text(const CLI::App& app, const CLI::ParseError& e) {
+  std::string command;
+  for (const CLI::App* sub : app.get_subcommands()) command = sub->get_name();
+  return fmt::format("{}{}; see servolife {}--help", command.empty() ? "" : command + ": ",
+                     e.what(), command.empty() ? "" : command + " ");
+}
+
+}  // namespace
+
 int run_cli(int argc, char** argv) {
   CLI::App app{
       "servolife: Monte-Carlo life of a deflector-jet pressure servo valve in "
@@ -41,11 +104,13 @@ int run_cli(int argc, char** argv) {
   app.fallthrough(false);
   register_commands(app);
   try {
+    check_arguments(app, argc, argv);
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // --help and --version arrive as ParseErrors with exit code 0 (CLI::Success and kin).
-    const int code = app.exit(e);
-    return code == 0 ? 0 : kExitInputError;
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "servolife: error: " << parse_error_text(app, e) << '\n';
+    return kExitInputError;
   } catch (const InputError& e) {
     // Under mpirun an input error found by one rank alone (e.g. rank 0's output checks) must
     // end every rank, or the others wait for it in the distributed run: abort the job.

@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cassert>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -31,6 +32,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/cli.hpp"
+#include "engine/cli_values.hpp"
 #include "engine/config.hpp"
 #include "engine/input_error.hpp"
 #include "engine/life_evaluator.hpp"
@@ -364,13 +366,29 @@ void register_bench_command(CLI::App& app) {
       "cost of a read subtracted; the timed runs carry no timing code)");
   cmd->add_option("configs", o->configs,
                   "Config files (default: configs/uq-baseline.toml configs/baseline.toml, "
-                  "relative to the working directory)");
-  cmd->add_option("--threads", o->threads, "Thread counts, comma-separated (default 1,2)")
-      ->delimiter(',');
-  cmd->add_option("--samples", o->samples,
-                  "Samples per timed run and in the stage pass "
-                  "(default 200000)");
-  cmd->add_option("--repeat", o->repeat, "Timed runs per thread count (default 5)");
+                  "relative to the working directory)")
+      ->type_name("FILE...");
+  // One word (a list), so that `--threads 1,2 CONFIG` leaves CONFIG to the positional.
+  add_number_list_option(
+      cmd, "--threads",
+      [o](const std::vector<double>& v) {
+        o->threads.clear();
+        for (double t : v) {
+          if (t != std::floor(t)) {
+            throw InputError(
+                fmt::format("--threads {}: not a whole number; allowed: 1 to 1024", t));
+          }
+          o->threads.push_back(static_cast<int>(t));
+        }
+      },
+      1.0, static_cast<double>(kMaxThreadsOption), "1 to 1024", "-",
+      "Thread counts, comma-separated", "1,2");
+  add_whole_option(
+      cmd, "--samples", [o](std::uint64_t v) { o->samples = v; }, 1, kMaxSamplesOption, "1 to 1e12",
+      "N", "Samples per timed run and in the stage pass", "200000");
+  add_whole_option(
+      cmd, "--repeat", [o](std::uint64_t v) { o->repeat = static_cast<int>(v); }, 1, 1000,
+      "1 to 1000", "R", "Timed runs per thread count", "5");
   cmd->add_flag("--json", o->json, "Print one JSON document (schema in README \"Performance\")");
   cmd->callback([o] { run_bench(*o); });
 }

@@ -418,7 +418,7 @@ void register_config_keys_command(CLI::App& app) {
       "Every config key the readers ask for (type, unit, allowed values, default), the "
       "distributions of [[uncertainty.parameter]] and the uncertain inputs; several configs "
       "give the union of their keys");
-  cmd->add_option("config", opts->configs, "TOML config file(s)")->required();
+  cmd->add_option("config", opts->configs, "TOML config file(s)")->type_name("FILE...")->required();
   auto* md = cmd->add_flag("--markdown", opts->markdown, "Print Markdown tables (the default)");
   auto* js = cmd->add_flag("--json", opts->json, "Print one JSON document on stdout");
   md->excludes(js);

@@ -7,6 +7,7 @@
 
 #include "distributions/cleanliness.hpp"
 #include "engine/cli.hpp"
+#include "engine/cli_values.hpp"
 #include "engine/config.hpp"
 #include "engine/figures.hpp"
 #include "engine/json_util.hpp"
@@ -60,13 +61,14 @@ void register_curves_command(CLI::App& app) {
       "curves",
       "Data behind the paper's figures: erosion (Figs. 14-17), clamping (Figs. 21-23), "
       "gain (Fig. 10)");
-  cmd->add_option("config", o->config, "TOML config file")->required();
-  cmd->add_option("model", o->model, "erosion | clamping | gain")
-      ->required()
-      ->check(CLI::IsMember({"erosion", "clamping", "gain"}));
+  cmd->add_option("config", o->config, "TOML config file")->type_name("FILE")->required();
+  add_choice_option(cmd, "model", o->model, {"erosion", "clamping", "gain"}, "The curve", "")
+      ->required();
   cmd->add_option("--vs", o->vs,
-                  "erosion: offset|diameter|concentration|class; clamping: "
-                  "diameter|concentration|class; gain: spacing|erosion-length");
+                  with_default("erosion: offset|diameter|concentration|class; clamping: "
+                               "diameter|concentration|class; gain: spacing|erosion-length",
+                               "the model's first"))
+      ->type_name("AXIS");
   auto* json = cmd->add_flag("--json", o->json, "Print one JSON document");
   cmd->add_flag("--csv", o->csv, "Print CSV")->excludes(json);
   cmd->callback([o] { run_curves(*o); });

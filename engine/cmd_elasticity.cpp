@@ -12,24 +12,18 @@
 #include "engine/config_override.hpp"
 #include "engine/elasticity.hpp"
 #include "engine/input_error.hpp"
+#include "engine/progress.hpp"
 #include "engine/study_output.hpp"
 
 namespace servolife {
 
 namespace {
 
-struct ElasticityOptions {
-  std::string config;
+struct ElasticityOptions : StudyOptions {
   std::vector<std::string> params;
   bool no_inputs = false;
   double step = 0.05;
   std::string quantiles = "0.1,0.9";
-  std::optional<std::uint64_t> samples;
-  std::optional<std::uint64_t> seed;
-  std::optional<int> threads;
-  std::optional<std::string> plan;
-  bool json = false;
-  std::string out;
 };
 
 std::string num(const nlohmann::json& v, const char* f = "{:.0f}") {
@@ -65,9 +59,12 @@ void run_elasticity_command(const ElasticityOptions& o) {
   s.params = o.params;
   const Config c = load_config(o.config);
   check_study_output_dir(o.out);  // before the first run
-  const RunOverrides ro{o.samples, o.seed, o.threads, o.plan};
+  RunOverrides ro = o.overrides();
   nlohmann::json j = study_header(c, ro, "elasticity");
+  StudyProgress progress("elasticity", stderr, o.progress);
+  ro.progress = &progress;
   const ElasticityStudy e = run_elasticity(c, s, ro);
+  progress.done();
   j.update(elasticity_json(e));
   j["timing"] = timing_since(t0);
   emit_study_result(j, {o.out, "elasticity.json", o.json}, elasticity_text(j));
@@ -81,18 +78,16 @@ void register_elasticity_command(CLI::App& app) {
       "elasticity",
       "Local sensitivities: elasticities dln(mean, B10)/dln(x) by central differences with "
       "common random numbers, and tornado data (low/high input quantiles)");
-  cmd->add_option("config", o->config, "TOML config file")->required();
-  cmd->add_option("--params", o->params, "Also these numeric config paths (comma-separated)")
-      ->delimiter(',');
-  cmd->add_flag("--no-inputs", o->no_inputs, "Only the --params paths, not the uncertain inputs");
-  cmd->add_option("--step", o->step, "Relative step h of x (1 ± h) (default 0.05)");
-  cmd->add_option("--quantiles", o->quantiles, "Tornado quantiles low,high (default 0.1,0.9)");
-  add_samples_option(cmd, o->samples, "Samples per run (overrides monte_carlo.samples)");
-  add_seed_option(cmd, o->seed, "Seed (overrides monte_carlo.seed)");
-  add_threads_option(cmd, o->threads);
-  cmd->add_option("--plan", o->plan, "Sampling plan: mc, lhs or sobol");
-  cmd->add_flag("--json", o->json, "Print elasticity.json on stdout");
-  cmd->add_option("--out", o->out, "Directory for elasticity.json");
+  add_study_options(cmd, *o, {"Samples per run", "elasticity.json"});
+  add_name_list_option(cmd, "--param", o->params, "PATH[,PATH...]",
+                       "Also these numeric config paths (comma-separated)", "none");
+  cmd->add_flag("--no-inputs", o->no_inputs, "Only the --param paths, not the uncertain inputs");
+  add_number_option(
+      cmd, "--step", [o](double v) { o->step = v; }, 0.0, 1.0, true, "0 < h < 1", "-",
+      "Relative step h of x (1 ± h)", "0.05");
+  cmd->add_option("--quantiles", o->quantiles,
+                  with_default("Tornado quantiles low,high, 0 < low < high < 1", "0.1,0.9"))
+      ->type_name("LOW,HIGH");
   cmd->callback([o] { run_elasticity_command(*o); });
 }
 

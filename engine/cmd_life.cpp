@@ -93,7 +93,7 @@ void register_life_command(CLI::App& app) {
       app.add_subcommand("life",
                          "Deterministic life per contamination class (paper Table 3) and along the "
                          "config's trajectory");
-  cmd->add_option("config", opts->config, "TOML config file")->required();
+  cmd->add_option("config", opts->config, "TOML config file")->type_name("FILE")->required();
   cmd->add_flag("--json", opts->json, "Print one JSON document on stdout");
   cmd->callback([opts] { run_life(*opts); });
 }

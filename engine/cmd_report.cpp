@@ -43,9 +43,12 @@ void register_report_command(CLI::App& app) {
       "report",
       "Reliability report of a run directory: DIR/report.html (self-contained, offline) and "
       "DIR/report.md");
-  cmd->add_option("dir", o->dir, "Run directory (servolife run CONFIG --out DIR)")->required();
+  cmd->add_option("dir", o->dir, "Run directory (servolife run CONFIG --out DIR)")
+      ->type_name("DIR")
+      ->required();
   cmd->add_option("--date", o->date,
-                  "Report date to print (default: SOURCE_DATE_EPOCH if set, else now, UTC)");
+                  "Report date to print (default: SOURCE_DATE_EPOCH if set, else now, UTC)")
+      ->type_name("DATE");
   cmd->add_flag("--quiet", o->quiet, "Print nothing on success");
   cmd->callback([o] { write_report(o->dir, o->date, o->quiet); });
 }

@@ -1,4 +1,4 @@
-// `servolife require CONFIG --b10 N --vary PATH --range lo,hi`: the boundary value of PATH
+// `servolife require CONFIG --b10 N --param PATH --range lo,hi`: the boundary value of PATH
 // that still meets a B-life target at a confidence level (engine/requirement.hpp).
 #include <chrono>
 #include <filesystem>
@@ -9,6 +9,7 @@
 #include "engine/cli.hpp"
 #include "engine/cli_values.hpp"
 #include "engine/input_error.hpp"
+#include "engine/progress.hpp"
 #include "engine/requirement.hpp"
 #include "engine/study_output.hpp"
 
@@ -16,8 +17,7 @@ namespace servolife {
 
 namespace {
 
-struct RequireOptions {
-  std::string config;
+struct RequireOptions : StudyOptions {
   double target = 0.0;
   double b_level = 0.10;
   double confidence = 0.90;
@@ -25,12 +25,6 @@ struct RequireOptions {
   std::string range;
   std::string search = "auto";
   double tolerance = 0.0;
-  std::optional<std::uint64_t> samples;
-  std::optional<std::uint64_t> seed;
-  std::optional<int> threads;
-  std::optional<std::string> plan;
-  bool json = false;
-  std::string out;
 };
 
 std::string point_text(const char* label, const nlohmann::json& p) {
@@ -71,16 +65,16 @@ void run_require_command(const RequireOptions& o) {
     s.integer = true;
   } else if (o.search == "continuous") {
     s.integer = false;
-  } else if (o.search != "auto") {
-    throw InputError(fmt::format(
-        "--search \"{}\" is not a search; allowed: auto, integer, continuous", o.search));
   }
   s.tolerance = o.tolerance;
   const Config c = load_config(o.config);
   check_study_output_dir(o.out);  // before the first run
-  const RunOverrides ro{o.samples, o.seed, o.threads, o.plan};
+  RunOverrides ro = o.overrides();
   nlohmann::json j = study_header(c, ro, "require");
+  StudyProgress progress("require", stderr, o.progress);
+  ro.progress = &progress;
   j.update(requirement_json(invert_requirement(c, s, ro)));
+  progress.done();
   j["timing"] = timing_since(t0);
   emit_study_result(j, {o.out, "require.json", o.json}, require_text(j));
 }
@@ -93,25 +87,30 @@ void register_require_command(CLI::App& app) {
       "require",
       "Requirement inversion: the boundary value of a config path that still meets a B-life "
       "target at a confidence level (common random numbers)");
-  cmd->add_option("config", o->config, "TOML config file")->required();
-  cmd->add_option("--b10", o->target, "B-life target [flights] (of level --b-level)")->required();
-  cmd->add_option("--b-level", o->b_level, "Level p of the B-life (default 0.10: B10)");
-  cmd->add_option("--confidence", o->confidence,
-                  "One-sided confidence of the lower bound (default 0.9)");
-  cmd->add_option("--vary", o->vary,
-                  "Dotted config path to search, e.g. life.trajectory.start_class")
+  add_study_options(cmd, *o, {"Samples per run", "require.json"});
+  add_number_option(
+      cmd, "--b10", [o](double v) { o->target = v; }, 0.0, 1e300, false, "0 to 1e300", "flights",
+      "B-life target (of level --b-level)", "")
       ->required();
-  cmd->add_option("--range", o->range, "Search range lo,hi in the key's unit")->required();
-  cmd->add_option("--search", o->search,
-                  "auto (integer when the config's value is a TOML integer), integer, continuous");
-  cmd->add_option("--tolerance", o->tolerance,
-                  "Continuous: bracket width in the key's unit (default (hi - lo) / 1000)");
-  add_samples_option(cmd, o->samples, "Samples per run (overrides monte_carlo.samples)");
-  add_seed_option(cmd, o->seed, "Seed (overrides monte_carlo.seed)");
-  add_threads_option(cmd, o->threads);
-  cmd->add_option("--plan", o->plan, "Sampling plan: mc, lhs or sobol");
-  cmd->add_flag("--json", o->json, "Print require.json on stdout");
-  cmd->add_option("--out", o->out, "Directory for require.json");
+  add_number_option(
+      cmd, "--b-level", [o](double v) { o->b_level = v; }, 0.0, 1.0, true, "0 < p < 1", "-",
+      "Level p of the B-life (0.10: B10)", "0.10");
+  add_number_option(
+      cmd, "--confidence", [o](double v) { o->confidence = v; }, 0.5, 1.0, true, "0.5 < c < 1", "-",
+      "One-sided confidence of the lower bound", "0.9");
+  cmd->add_option(
+         "--param", o->vary,
+         with_default("Dotted config path to search, e.g. life.trajectory.start_class", ""))
+      ->type_name("PATH")
+      ->required();
+  cmd->add_option("--range", o->range, with_default("Search range lo,hi in the key's unit", ""))
+      ->type_name("LO,HI [key's unit]")
+      ->required();
+  add_choice_option(cmd, "--search", o->search, {"auto", "integer", "continuous"},
+                    "auto: integer when the config's value is a TOML integer", "auto");
+  add_number_option(
+      cmd, "--tolerance", [o](double v) { o->tolerance = v; }, 0.0, 1e300, true, "> 0",
+      "key's unit", "Continuous search: bracket width", "(hi - lo) / 1000");
   cmd->callback([o] { run_require_command(*o); });
 }
 

@@ -26,15 +26,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunOptions {
-  std::string config;
-  std::optional<std::uint64_t> samples;
-  std::optional<std::uint64_t> seed;
-  std::optional<int> threads;
-  std::optional<std::string> plan;
-  std::string out;
-  bool json = false;
-  bool progress = false;
+struct RunOptions : StudyOptions {
   bool samples_csv = false;
   bool report = false;
   std::uint64_t checkpoint_every = 0;
@@ -50,6 +42,8 @@ std::optional<Checkpoint> apply_resume(RunOptions& o) {
   }
   o.out = o.resume;
   Checkpoint ck = read_checkpoint(checkpoint_path(o.resume));
+  // Checkpoints written before the plan had one spelling.
+  if (ck.header.identity.plan == "latin_hypercube") ck.header.identity.plan = "lhs";
   if (o.config.empty()) o.config = (fs::path(o.resume) / "config.toml").string();
   if (!o.seed) o.seed = ck.header.identity.seed;
   if (!o.plan) o.plan = ck.header.identity.plan;
@@ -156,29 +150,24 @@ void register_run_command(CLI::App& app) {
       "run",
       "Monte-Carlo life distribution: sampled particles and uncertain inputs through the "
       "oneTBB pipeline (and over MPI ranks under mpirun, when built with SERVOLIFE_MPI)");
-  cmd->add_option("config", o->config, "TOML config file (with --resume: default DIR/config.toml)");
-  add_samples_option(cmd, o->samples, "Number of samples N (overrides monte_carlo.samples)");
-  add_seed_option(cmd, o->seed, "Seed (overrides monte_carlo.seed)");
-  add_threads_option(cmd, o->threads);
-  cmd->add_option("--plan", o->plan,
-                  "Sampling plan: mc, lhs or sobol (overrides monte_carlo.plan)");
-  cmd->add_option("--out", o->out, "Directory for summary.json (and samples.csv)");
+  StudyOptionText text("Number of samples N (with plan sobol a power of two)", "summary.json");
+  text.config_help = "TOML config file (with --resume: default DIR/config.toml)";
+  text.config_required = false;
+  text.out_help = "Directory for summary.json, config.toml (and samples.csv)";
+  add_study_options(cmd, *o, text);
   cmd->add_flag("--samples-csv", o->samples_csv, "Also write DIR/samples.csv (one row a sample)");
   cmd->add_flag("--report", o->report, "Also write DIR/report.html and DIR/report.md");
-  cmd->add_option_function<std::string>(
-      "--checkpoint-every",
-      [o](const std::string& v) {
-        o->checkpoint_every =
-            parse_whole_option("--checkpoint-every", v, 1, kMaxSamplesOption, "1 to 1e12");
-      },
+  add_whole_option(
+      cmd, "--checkpoint-every", [o](std::uint64_t v) { o->checkpoint_every = v; }, 1,
+      kMaxSamplesOption, "1 to 1e12", "K",
       "Write DIR/checkpoint.bin every K samples (rounded up to a batch boundary; an "
-      "interrupted run with --out always writes one)");
+      "interrupted run with --out always writes one)",
+      "only when interrupted");
   cmd->add_option("--resume", o->resume,
-                  "Continue the run saved in DIR (DIR/checkpoint.bin, DIR/config.toml); the "
-                  "result equals the uninterrupted run's");
-  cmd->add_flag("--json", o->json, "Print summary.json on stdout instead of the readable summary");
-  cmd->add_flag("--progress", o->progress,
-                "Show progress on stderr even when it is not a terminal");
+                  with_default("Continue the run saved in DIR (DIR/checkpoint.bin, "
+                               "DIR/config.toml); the result equals the uninterrupted run's",
+                               "none"))
+      ->type_name("DIR");
   cmd->callback([o] { run_monte_carlo(*o); });
 }
 

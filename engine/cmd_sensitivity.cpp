@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/cli.hpp"
+#include "engine/cli_values.hpp"
 #include "engine/config.hpp"
 #include "engine/input_error.hpp"
 #include "engine/json_util.hpp"
@@ -41,7 +42,7 @@ std::vector<int> parse_params(const std::vector<std::string>& names) {
     const auto i = sensitivity_param_index(n);
     if (!i) {
       throw InputError(
-          fmt::format("--params: unknown parameter '{}' (allowed: {})", n, allowed_names()));
+          fmt::format("--param \"{}\" is not a parameter; allowed: {}", n, allowed_names()));
     }
     idx.push_back(*i);
   }
@@ -106,12 +107,12 @@ void register_sensitivity_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "sensitivity",
       "Trajectory sensitivities of the output pressure to the parameters of Eq. 17 (Fig. 6)");
-  cmd->add_option("config", o->config, "TOML config file")->required();
-  cmd->add_option("--params", o->params,
-                  "Comma-separated parameters (default kp,Ff): " + allowed_names())
-      ->delimiter(',');
-  cmd->add_option("--current", o->current, "Step current [A] (default: the config's)")
-      ->check(CLI::Range(1e-9, 1.0));
+  cmd->add_option("config", o->config, "TOML config file")->type_name("FILE")->required();
+  add_name_list_option(cmd, "--param", o->params, "NAME[,NAME...]",
+                       "Comma-separated parameters: " + allowed_names(), "kp,Ff");
+  add_number_option(
+      cmd, "--current-mA", [o](double mA) { o->current = mA * 1e-3; }, 0.0, 1000.0, true,
+      "0 < current < 1000 mA", "mA", "Step current", "demand.current_mA");
   CLI::Option* json = cmd->add_flag("--json", o->json, "Print one JSON document on stdout");
   cmd->add_flag("--csv", o->csv, "Print t_s,Ps_Pa,dPs_d<param>... as CSV on stdout")
       ->excludes(json);

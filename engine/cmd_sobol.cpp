@@ -1,5 +1,6 @@
 // `servolife sobol CONFIG`: Sobol first-order and total indices of a life output (or of an
 // analytic test model's output) for every uncertain input; engine/sobol.hpp has the method.
+#include <bit>
 #include <filesystem>
 #include <iostream>
 
@@ -12,6 +13,7 @@
 #include "engine/input_error.hpp"
 #include "engine/json_util.hpp"
 #include "engine/output.hpp"
+#include "engine/progress.hpp"
 #include "engine/run_setup.hpp"
 #include "engine/sobol.hpp"
 #include "engine/study_output.hpp"
@@ -21,16 +23,11 @@ namespace servolife {
 
 namespace {
 
-struct SobolOptions {
-  std::string config;
-  std::uint64_t base = 4096;
+constexpr std::uint64_t kDefaultBaseRows = 4096;
+
+struct SobolOptions : StudyOptions {
   std::uint32_t bootstrap = 500;
   std::string output = "life";
-  std::string plan = "sobol";
-  std::optional<int> threads;
-  std::optional<std::uint64_t> seed;
-  bool json = false;
-  std::string out;
 };
 
 struct InputInfo {
@@ -77,7 +74,8 @@ SobolTarget make_target(const SobolOptions& o, SobolSettings& s) {
   check_study_output_dir(o.out);  // before the first run
   t.sha256 = c.sha256;
   s.config_sha256 = c.sha256;
-  t.life = prepare_run(c, {std::nullopt, o.seed, o.threads, std::nullopt});
+  // The config's evaluator and settings; the A|B matrix is this command's own plan.
+  t.life = prepare_run(c, {std::nullopt, o.seed, o.threads, "monte_carlo"});
   for (const auto& in : t.life->inputs) {
     t.inputs.push_back({std::string(in.definition->path), std::string(in.definition->unit),
                         describe(in.distribution)});
@@ -98,15 +96,18 @@ SobolTarget make_target(const SobolOptions& o, SobolSettings& s) {
 
 SobolSettings settings_of(const SobolOptions& o) {
   SobolSettings s;
-  if (o.base < 2 || o.base > (std::uint64_t{1} << 24)) {
-    throw InputError(
-        fmt::format("--base {} is out of range; allowed: 2 to 16777216 (a power of "
-                    "2 balances the Sobol plan best)",
-                    o.base));
+  const std::uint64_t base = o.samples.value_or(kDefaultBaseRows);
+  s.plan = o.plan.value_or("sobol") == "sobol" ? PlanKind::sobol : PlanKind::monte_carlo;
+  if (base < 2 || base > (std::uint64_t{1} << 24)) {
+    throw InputError(fmt::format("--samples {} is out of range; allowed: 2 to 16777216", base));
   }
-  if (o.bootstrap > 100000) {
-    throw InputError(
-        fmt::format("--bootstrap {} is out of range; allowed: 0 to 100000", o.bootstrap));
+  // The Sobol A|B matrix is balanced only over 2^m rows.
+  if (s.plan == PlanKind::sobol && (base & (base - 1)) != 0) {
+    throw InputError(fmt::format(
+        "--samples {} with --plan sobol: a Sobol plan needs a power of two base rows; allowed: "
+        "2^m, e.g. {} or {} (or --plan monte_carlo)",
+        base, std::uint64_t{1} << (63 - std::countl_zero(base)),
+        std::uint64_t{1} << (64 - std::countl_zero(base))));
   }
   const auto output = sobol_output_from(o.output);
   if (!output) {
@@ -114,17 +115,7 @@ SobolSettings settings_of(const SobolOptions& o) {
         "--output \"{}\" is not an output; allowed: life, log_life, b10_indicator", o.output));
   }
   s.output = *output;
-  if (o.plan == "sobol") {
-    s.plan = PlanKind::sobol;
-  } else if (o.plan == "mc" || o.plan == "monte_carlo") {
-    s.plan = PlanKind::monte_carlo;
-  } else {
-    throw InputError(
-        fmt::format("--plan \"{}\" is not a plan for the A|B matrix; allowed: "
-                    "sobol, mc",
-                    o.plan));
-  }
-  s.base = o.base;
+  s.base = base;
   s.bootstrap = o.bootstrap;
   s.threads = o.threads.value_or(0);
   return s;
@@ -219,6 +210,10 @@ std::string result_text(const nlohmann::json& j) {
 void run_sobol(const SobolOptions& o) {
   SobolSettings s = settings_of(o);
   const SobolTarget t = make_target(o, s);
+  StudyProgress progress("sobol", stderr, o.progress);
+  progress.set_statistics(false);  // the mean of the A, B and AB rows together means nothing
+  progress.begin_run();
+  s.progress = &progress;
   SobolResult r;
   try {
     r = sobol_analysis(*t.evaluator, s);
@@ -226,6 +221,7 @@ void run_sobol(const SobolOptions& o) {
     throw InputError(
         fmt::format("sobol: base row {} (seed {}) failed: {}", e.index, e.seed, e.what()));
   }
+  progress.done();
   const nlohmann::json j = result_json(o, t, s, r);
   emit_study_result(j, {o.out, "sobol.json", o.json}, result_text(j));
 }
@@ -238,15 +234,19 @@ void register_sobol_command(CLI::App& app) {
       "sobol",
       "Global sensitivity: Sobol first-order and total indices (Saltelli design, bootstrap "
       "intervals) of life, log-life or the B10 failure indicator");
-  cmd->add_option("config", o->config, "TOML config file (life model or [analytic])")->required();
-  cmd->add_option("--base", o->base, "Base rows N (N (d + 2) evaluations; default 4096)");
-  cmd->add_option("--bootstrap", o->bootstrap, "Bootstrap replicates (default 500; 0: none)");
-  cmd->add_option("--output", o->output, "life | log_life | b10_indicator (default life)");
-  cmd->add_option("--plan", o->plan, "Plan of the A|B matrix: sobol (default) or mc");
-  add_threads_option(cmd, o->threads);
-  add_seed_option(cmd, o->seed, "Seed (overrides monte_carlo.seed)");
-  cmd->add_flag("--json", o->json, "Print sobol.json on stdout");
-  cmd->add_option("--out", o->out, "Directory for sobol.json");
+  StudyOptionText text(
+      "Base rows N of the A|B matrix (N (d + 2) evaluations); with --plan sobol a power of two",
+      "sobol.json");
+  text.samples_default = std::to_string(kDefaultBaseRows);
+  text.plans = {"sobol", "monte_carlo"};
+  text.plan_default = "sobol";
+  text.config_help = "TOML config file (life model or [analytic])";
+  add_study_options(cmd, *o, text);
+  add_whole_option(
+      cmd, "--bootstrap", [o](std::uint64_t v) { o->bootstrap = static_cast<std::uint32_t>(v); }, 0,
+      100000, "0 to 100000", "B", "Bootstrap replicates, 0: no intervals", "500");
+  add_choice_option(cmd, "--output", o->output, {"life", "log_life", "b10_indicator"},
+                    "Output whose variance is decomposed", "life");
   cmd->callback([o] { run_sobol(*o); });
 }
 

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/cli.hpp"
+#include "engine/cli_values.hpp"
 #include "engine/config.hpp"
 #include "engine/figures.hpp"
 #include "engine/json_util.hpp"
@@ -71,13 +72,13 @@ void register_step_command(CLI::App& app) {
   auto o = std::make_shared<StepOptions>();
   CLI::App* cmd = app.add_subcommand(
       "step", "Step response of the output pressure and its metrics (paper Fig. 3)");
-  cmd->add_option("config", o->config, "TOML config file")->required();
-  cmd->add_option("--current", o->current,
-                  "Step current [A] (default: demand.current_mA of the config); the demanded "
-                  "pressure scales with it")
-      ->check(CLI::Range(1e-9, 1.0));
-  cmd->add_option("--model", o->model, "Valve model: nonlinear (Eqs. 1-8, 10) or linear (Eq. 11)")
-      ->check(CLI::IsMember({"nonlinear", "linear"}));
+  cmd->add_option("config", o->config, "TOML config file")->type_name("FILE")->required();
+  add_number_option(
+      cmd, "--current-mA", [o](double mA) { o->current = mA * 1e-3; }, 0.0, 1000.0, true,
+      "0 < current < 1000 mA", "mA", "Step current; the demanded pressure scales with it",
+      "demand.current_mA");
+  add_choice_option(cmd, "--model", o->model, {"nonlinear", "linear"},
+                    "Valve model: nonlinear (Eqs. 1-8, 10) or linear (Eq. 11)", "nonlinear");
   CLI::Option* json = cmd->add_flag("--json", o->json, "Print one JSON document on stdout");
   cmd->add_flag("--csv", o->csv, "Print the series t_s,Ps_Pa as CSV on stdout")->excludes(json);
   cmd->callback([o] { run_step(*o); });

@@ -9,6 +9,7 @@
 #include "engine/cli.hpp"
 #include "engine/cli_values.hpp"
 #include "engine/input_error.hpp"
+#include "engine/progress.hpp"
 #include "engine/study_output.hpp"
 #include "engine/sweep.hpp"
 
@@ -16,16 +17,9 @@ namespace servolife {
 
 namespace {
 
-struct SweepOptions {
-  std::string config;
+struct SweepOptions : StudyOptions {
   std::string param;
   std::string values;
-  std::optional<std::uint64_t> samples;
-  std::optional<std::uint64_t> seed;
-  std::optional<int> threads;
-  std::optional<std::string> plan;
-  bool json = false;
-  std::string out;
 };
 
 std::string opt_text(const std::optional<double>& v) {
@@ -59,9 +53,12 @@ void run_sweep_command(const SweepOptions& o) {
   const std::vector<double> values = parse_number_list(o.values, "--values");
   const Config c = load_config(o.config);
   check_study_output_dir(o.out);  // before the first run
-  const RunOverrides ro{o.samples, o.seed, o.threads, o.plan};
+  RunOverrides ro = o.overrides();
   nlohmann::json j = study_header(c, ro, "sweep");
+  StudyProgress progress("sweep", stderr, o.progress);
+  ro.progress = &progress;
   const std::vector<SweepPoint> points = run_sweep(c, o.param, values, ro);
+  progress.done();
   j["param"] = o.param;
   j["unit"] = unit_of(o.param);
   j["uncertain"] = find_uncertain(c, o.param) != nullptr;
@@ -88,18 +85,17 @@ void register_sweep_command(CLI::App& app) {
       "sweep",
       "Life statistics (mean, B1/B10/B50, failure modes) against one numeric config path, with "
       "common random numbers");
-  cmd->add_option("config", o->config, "TOML config file")->required();
+  add_study_options(cmd, *o, {"Samples per point", "sweep.json"});
   cmd->add_option("--param", o->param,
-                  "Dotted config path, e.g. life.trajectory.start_class (an uncertain input is "
-                  "fixed at each value)")
+                  with_default("Dotted config path, e.g. life.trajectory.start_class (an "
+                               "uncertain input is fixed at each value)",
+                               ""))
+      ->type_name("PATH")
       ->required();
-  cmd->add_option("--values", o->values, "Comma-separated values in the key's unit")->required();
-  add_samples_option(cmd, o->samples, "Samples per point (overrides monte_carlo.samples)");
-  add_seed_option(cmd, o->seed, "Seed (overrides monte_carlo.seed)");
-  add_threads_option(cmd, o->threads);
-  cmd->add_option("--plan", o->plan, "Sampling plan: mc, lhs or sobol");
-  cmd->add_flag("--json", o->json, "Print sweep.json on stdout");
-  cmd->add_option("--out", o->out, "Directory for sweep.json");
+  cmd->add_option("--values", o->values,
+                  with_default("Comma-separated values in the key's unit", ""))
+      ->type_name("LIST [key's unit]")
+      ->required();
   cmd->callback([o] { run_sweep_command(*o); });
 }
 

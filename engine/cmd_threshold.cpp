@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/cli.hpp"
+#include "engine/cli_values.hpp"
 #include "engine/config.hpp"
 #include "engine/input_error.hpp"
 #include "engine/json_util.hpp"
@@ -142,26 +143,23 @@ void register_threshold_command(CLI::App& app) {
   auto o = std::make_shared<ThresholdOptions>();
   CLI::App* cmd = app.add_subcommand(
       "threshold", "Critical value of a degradation parameter (paper Eq. 49, Table 3)");
-  cmd->add_option("config", o->config, "TOML config file")->required();
-  cmd->add_option("--param", o->param,
-                  "Degradation parameter: kp (pilot pressure gain, falling) or Ff1 (clamping "
-                  "friction, rising)")
-      ->required()
-      ->check(CLI::IsMember({"kp", "Ff1"}));
-  cmd->add_option("--friction", o->frictions,
-                  "With --param kp: comma-separated clamping frictions Ff1 [N] (default: the "
-                  "config's)")
-      ->delimiter(',')
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--gain", o->gains,
-                  "With --param Ff1: comma-separated pilot pressure gains kp [Pa/m] (default: "
-                  "the config's)")
-      ->delimiter(',')
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--model", o->model,
-                  "nonlinear (simulated, all criteria), linear (Eq. 11) or static (force "
-                  "balance, steady-state-error criterion only; settling and overshoot null)")
-      ->check(CLI::IsMember({"nonlinear", "linear", "static"}));
+  cmd->add_option("config", o->config, "TOML config file")->type_name("FILE")->required();
+  add_choice_option(cmd, "--param", o->param, {"kp", "Ff1"},
+                    "Degradation parameter: kp (pilot pressure gain, falling) or Ff1 (clamping "
+                    "friction, rising)",
+                    "")
+      ->required();
+  add_number_list_option(
+      cmd, "--friction", [o](std::vector<double> v) { o->frictions = std::move(v); }, 0.0, 1e300,
+      ">= 0", "N", "With --param kp: comma-separated clamping frictions Ff1",
+      "the config's clamping friction");
+  add_number_list_option(
+      cmd, "--gain", [o](std::vector<double> v) { o->gains = std::move(v); }, 1e-300, 1e300, "> 0",
+      "Pa/m", "With --param Ff1: comma-separated pilot pressure gains kp", "the config's kp");
+  add_choice_option(cmd, "--model", o->model, {"nonlinear", "linear", "static"},
+                    "nonlinear (simulated, all criteria), linear (Eq. 11) or static (force "
+                    "balance, steady-state-error criterion only; settling and overshoot null)",
+                    "nonlinear");
   cmd->add_flag("--json", o->json, "Print one JSON document on stdout");
   cmd->callback([o] { run_threshold(*o); });
 }

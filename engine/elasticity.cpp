@@ -49,7 +49,7 @@ RowPlan plan_row(const Config& c, const std::string& path, const ElasticitySetti
     const auto v = config_number(c, path);
     if (!v) {
       throw InputError(
-          fmt::format("--params: \"{}\" is not given in {} (elasticity needs its "
+          fmt::format("--param: \"{}\" is not given in {} (elasticity needs its "
                       "nominal value: write it in the config)",
                       path, c.source));
     }
@@ -135,12 +135,17 @@ ElasticityStudy run_elasticity(const Config& c, const ElasticitySettings& s,
   }
   if (paths.empty()) {
     throw InputError(
-        fmt::format("{} has no uncertain inputs: name config values with --params", c.source));
+        fmt::format("{} has no uncertain inputs: name config values with --param", c.source));
   }
   ElasticityStudy e;
   e.settings = s;
   std::vector<RowPlan> plans;
   for (const auto& p : paths) plans.push_back(plan_row(c, p, s));
+  if (o.progress) {
+    std::uint64_t runs = 1;  // the base run, then two per row and two per tornado
+    for (const auto& p : plans) runs += p.tornado_low && p.tornado_high ? 4 : 2;
+    o.progress->set_runs(runs, true);
+  }
   e.base = run_life(c, o).stats;
   for (const auto& p : plans) e.rows.push_back(run_row(c, p, o));
   return e;

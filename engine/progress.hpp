@@ -1,6 +1,7 @@
 #pragma once
 // Progress reporting of a run. The pipeline's serial stage asks the sink whether an update is
 // due (cheap) and only then computes the estimates; a sink never influences the result.
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <optional>
@@ -42,6 +43,7 @@ class TerminalProgress final : public ProgressSink {
   bool due(double elapsed_s) override;
   void update(const ProgressUpdate& u) override;
   void finish(const ProgressUpdate& u) override;
+  void write(const std::string& line, double elapsed_s);  // show `line` (when active)
 
  private:
   std::FILE* out_;
@@ -51,7 +53,44 @@ class TerminalProgress final : public ProgressSink {
   bool shown_ = false;
 };
 
+// The progress of a study made of runs of N samples each (sweep, elasticity, require, sobol):
+// the run's line with the samples, rate and time left of the whole study, prefixed with
+// "COMMAND run k/K" (K an upper bound, "<=K", when the study may stop earlier). Same
+// terminal/--progress rule and throttle as TerminalProgress; the line is cleared at done().
+class StudyProgress final : public ProgressSink {
+ public:
+  explicit StudyProgress(std::string command, std::FILE* out = stderr, bool force = false,
+                         double max_hz = 4.0);
+  ~StudyProgress() override;
+  StudyProgress(const StudyProgress&) = delete;
+  StudyProgress& operator=(const StudyProgress&) = delete;
+  bool active() const { return line_.active(); }
+  void set_runs(std::uint64_t runs, bool exact);
+  void set_statistics(bool show) { statistics_ = show; }  // false: no mean/B10 (sobol's rows)
+  void begin_run();
+  bool due(double elapsed_s) override;
+  void update(const ProgressUpdate& u) override;
+  void finish(const ProgressUpdate& u) override;  // one run is over: the line stays
+  void done();                                    // the study is over: clear the line
+
+ private:
+  double seconds() const;
+  std::string command_;
+  TerminalProgress line_;
+  std::chrono::steady_clock::time_point t0_;
+  std::uint64_t runs_ = 1;
+  bool exact_ = true;
+  bool statistics_ = true;
+  std::uint64_t run_ = 0;           // runs begun
+  std::uint64_t done_samples_ = 0;  // of the finished runs
+};
+
 // The status line text (no control characters), for TerminalProgress and tests.
 std::string format_progress(const ProgressUpdate& u);
+// Its first part: samples, rate and time left.
+std::string format_progress_counts(const ProgressUpdate& u);
+// A study's line: "COMMAND run k/K  " and the run's line over the whole study's samples.
+std::string format_study_progress(const std::string& command, std::uint64_t run, std::uint64_t runs,
+                                  bool exact, const ProgressUpdate& study, bool statistics);
 
 }  // namespace servolife

@@ -126,6 +126,12 @@ RequirementResult invert_requirement(const Config& c, const RequirementSettings&
     const ConfigOverride ov{s.path, x};
     apply_overrides(c, {&ov, 1});
   }
+  if (o.progress) {
+    // Both ends, the bisection, and (integer) the two monotonicity checks: an upper bound.
+    const double width = r.integer ? s.hi - s.lo : (s.hi - s.lo) / s.tolerance;
+    const auto steps = static_cast<std::uint64_t>(std::ceil(std::log2(std::max(width, 1.0))));
+    o.progress->set_runs(2 + steps + (r.integer ? 2 : 0), false);
+  }
   Evaluator ev(c, s, o);
   const bool lo_meets = ev.at(s.lo).meets;
   const bool hi_meets = ev.at(s.hi).meets;

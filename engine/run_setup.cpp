@@ -1,5 +1,7 @@
 #include "engine/run_setup.hpp"
 
+#include <bit>
+
 #include <fmt/format.h>
 
 #include "engine/input_error.hpp"
@@ -12,10 +14,16 @@ namespace servolife {
 namespace {
 
 PlanKind plan_kind(const std::string& name) {
-  if (name == "mc" || name == "monte_carlo") return PlanKind::monte_carlo;
-  if (name == "lhs" || name == "latin_hypercube") return PlanKind::latin_hypercube;
-  if (name == "sobol") return PlanKind::sobol;
-  throw InputError(fmt::format("--plan: \"{}\" is not a plan; allowed: mc, lhs, sobol", name));
+  if (const auto kind = plan_kind_from(name)) return *kind;
+  const char* hint = name == "mc"                ? " (write monte_carlo)"
+                     : name == "latin_hypercube" ? " (write lhs)"
+                                                 : "";
+  throw InputError(
+      fmt::format("--plan \"{}\" is not a plan{}; allowed: monte_carlo, lhs, sobol", name, hint));
+}
+
+bool power_of_two(std::uint64_t n) {
+  return n != 0 && (n & (n - 1)) == 0;
 }
 
 StoppingRule stopping_rule(const MonteCarloSettings& mc) {
@@ -66,6 +74,16 @@ PreparedRun prepare_run(const Config& c, const RunOverrides& o) {
   run.evaluator = std::make_unique<LifeEvaluator>(std::move(nominal), run.inputs, es);
 
   const StoppingRule rule = stopping_rule(run.mc);
+  // A Sobol sequence is balanced only over 2^m points: refuse any other fixed count.
+  if (kind == PlanKind::sobol && rule.criterion == StopCriterion::fixed_samples &&
+      !power_of_two(run.mc.samples)) {
+    throw InputError(fmt::format(
+        "{} {} with plan sobol: a Sobol plan needs a power of two samples; allowed: 2^m, "
+        "e.g. {} or {}",
+        o.samples ? "--samples" : c.source + ": monte_carlo.samples", run.mc.samples,
+        std::uint64_t{1} << (63 - std::countl_zero(run.mc.samples)),
+        std::uint64_t{1} << (64 - std::countl_zero(run.mc.samples))));
+  }
   // One Latin hypercube over the whole run when its size is known and not too large.
   std::uint64_t lhs_block = SamplingPlan::kDefaultLhsBlock;
   if (rule.criterion == StopCriterion::fixed_samples &&
@@ -102,7 +120,10 @@ PreparedRun prepare_run(const Config& c, const RunOverrides& o) {
 namespace {
 
 InputError sample_failure(const PreparedRun& run, const SampleError& e) {
-  return InputError(sample_failure_message(e, run.meta.config));
+  // The replay command with the run's N and plan: an LHS point depends on N.
+  return InputError(
+      sample_failure_message(e, run.meta.config) +
+      fmt::format(" --samples {} --plan {}", run.meta.requested_samples, run.meta.plan));
 }
 
 }  // namespace

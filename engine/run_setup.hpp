@@ -17,7 +17,9 @@ struct RunOverrides {
   std::optional<std::uint64_t> samples;
   std::optional<std::uint64_t> seed;
   std::optional<int> threads;
-  std::optional<std::string> plan;  // "mc" | "monte_carlo" | "lhs" | "sobol"
+  std::optional<std::string> plan;  // "monte_carlo" | "lhs" | "sobol"
+  // Not an override: where a study's runs (run_life) report their progress; may be null.
+  StudyProgress* progress = nullptr;
 };
 
 struct PreparedRun {

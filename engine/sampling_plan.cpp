@@ -68,7 +68,7 @@ std::string_view to_string(PlanKind kind) {
     case PlanKind::monte_carlo:
       return "monte_carlo";
     case PlanKind::latin_hypercube:
-      return "latin_hypercube";
+      return "lhs";  // the spelling of monte_carlo.plan and --plan
     case PlanKind::sobol:
       return "sobol";
   }
@@ -76,8 +76,8 @@ std::string_view to_string(PlanKind kind) {
 }
 
 std::optional<PlanKind> plan_kind_from(std::string_view name) {
-  if (name == "monte_carlo" || name == "mc") return PlanKind::monte_carlo;
-  if (name == "latin_hypercube" || name == "lhs") return PlanKind::latin_hypercube;
+  if (name == "monte_carlo") return PlanKind::monte_carlo;
+  if (name == "lhs") return PlanKind::latin_hypercube;
   if (name == "sobol") return PlanKind::sobol;
   return std::nullopt;
 }

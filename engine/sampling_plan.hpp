@@ -35,7 +35,8 @@ namespace servolife {
 enum class PlanKind : std::uint8_t { monte_carlo = 0, latin_hypercube = 1, sobol = 2 };
 
 std::string_view to_string(PlanKind kind);
-std::optional<PlanKind> plan_kind_from(std::string_view name);  // "monte_carlo", "lhs", ...
+// One spelling in config, command line and output: "monte_carlo", "lhs", "sobol".
+std::optional<PlanKind> plan_kind_from(std::string_view name);
 
 class PlanCursor;
 

@@ -166,7 +166,7 @@ std::vector<double> run_design(const BatchEvaluator& model, const SobolSettings&
     f[k] = r.life + s.output_offset;
   };
   const SamplingPlan no_points(PlanKind::monte_carlo, 0);
-  const RunResult run = run_samples_distributed(rs, design, no_points);
+  const RunResult run = run_samples_distributed(rs, design, no_points, s.progress);
   result.evaluations = run.accumulator.count();
   result.threads = run.threads;
   return f;

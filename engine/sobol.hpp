@@ -60,8 +60,9 @@ struct SobolSettings {
   std::size_t batch_size = 1024;
   double confidence = 0.90;  // of the bootstrap intervals
   double horizon = std::numeric_limits<double>::infinity();
-  double output_offset = 0.0;  // y = SampleResult.life + offset (analytic models)
-  std::string config_sha256;   // RunSettings::config_sha256 (the MPI ranks agree on it)
+  double output_offset = 0.0;        // y = SampleResult.life + offset (analytic models)
+  std::string config_sha256;         // RunSettings::config_sha256 (the MPI ranks agree on it)
+  ProgressSink* progress = nullptr;  // of the design's run; never influences the result
 };
 
 // The Saltelli rows as a BatchEvaluator of 0 plan dimensions (its points come from the A|B

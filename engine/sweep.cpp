@@ -10,7 +10,8 @@ namespace servolife {
 
 LifeRun run_life(const Config& c, const RunOverrides& o) {
   const PreparedRun run = prepare_run(c, o);
-  LifeRun r{execute_run_distributed(run, nullptr), {}};
+  if (o.progress) o.progress->begin_run();
+  LifeRun r{execute_run_distributed(run, o.progress), {}};
   r.stats = run_statistics(r.result, run.mc.confidence);
   return r;
 }
@@ -31,6 +32,7 @@ std::vector<SweepPoint> run_sweep(const Config& base, const std::string& path,
     configs.push_back(apply_overrides(base, {&ov, 1}));
   }
   std::vector<SweepPoint> points;
+  if (o.progress) o.progress->set_runs(values.size(), true);
   for (std::size_t k = 0; k < values.size(); ++k) {
     points.push_back({values[k], run_life(configs[k], o).stats});
   }

@@ -157,7 +157,7 @@ TEST_CASE("checkpoint files: header round-trip, corrupt, truncated and other ver
   CheckpointHeader h;
   RunSettings identity_settings = settings(StoppingRule::fixed(6000), 2);
   identity_settings.config_sha256 = "abc";
-  h.identity = run_identity("latin_hypercube", 6000, identity_settings);
+  h.identity = run_identity("lhs", 6000, identity_settings);
   CHECK(h.identity.config_sha256 == "abc");
   h.config = "configs/x.toml";
   h.samples_csv_bytes = 12345;

@@ -45,7 +45,7 @@ TEST_CASE("step --csv and the default table", "[cli]") {
 }
 
 TEST_CASE("sensitivity --json: lambda series per parameter", "[cli]") {
-  const Result r = run("sensitivity " + kBaseline + " --params kp,Ff,Kh --json");
+  const Result r = run("sensitivity " + kBaseline + " --param kp,Ff,Kh --json");
   REQUIRE(r.exit_code == 0);
   const json j = json::parse(r.out);
   CHECK(j["params"] == json({"kp", "Ff", "Kh"}));
@@ -82,15 +82,15 @@ TEST_CASE("bad input exits 2 with a clear message", "[cli]") {
   const Result mass = run("threshold " + bad_config("mv = 0.012", "mv = -1.0") + " --param kp");
   CHECK(mass.exit_code == 2);
   CHECK_THAT(mass.err, Catch::Contains("valve.spool.mv"));
-  const Result negative = run("step " + kBaseline + " --current -0.01");
+  const Result negative = run("step " + kBaseline + " --current-mA -10");
   CHECK(negative.exit_code == 2);
-  CHECK_THAT(negative.err, Catch::Contains("--current"));
+  CHECK_THAT(negative.err, Catch::Contains("--current-mA -10 is out of range"));
   const Result param = run("threshold " + kBaseline + " --param kq");
   CHECK(param.exit_code == 2);
   CHECK_THAT(param.err, Catch::Contains("--param"));
-  const Result names = run("sensitivity " + kBaseline + " --params kp,Kx");
+  const Result names = run("sensitivity " + kBaseline + " --param kp,Kx");
   CHECK(names.exit_code == 2);
-  CHECK_THAT(names.err, Catch::Contains("unknown parameter 'Kx'"));
+  CHECK_THAT(names.err, Catch::Contains("--param \"Kx\" is not a parameter"));
   const Result mixed = run("threshold " + kBaseline + " --param kp --gain 5e10");
   CHECK(mixed.exit_code == 2);
   CHECK_THAT(mixed.err, Catch::Contains("--gain"));

@@ -107,6 +107,65 @@ TEST_CASE("replay gives the same life as the run for that sample", "[cli]") {
   std::filesystem::remove_all(dir);
 }
 
+TEST_CASE("replay DIR of an LHS run reproduces its samples.csv row exactly", "[cli]") {
+  const auto dir = temp_path("run_replay_dir");
+  std::filesystem::remove_all(dir);
+  // uq-baseline's plan is lhs over the whole run: point i depends on N = 48.
+  REQUIRE(
+      run("run " + kUq + " --samples 48 --seed 5 --samples-csv --out " + dir.string()).exit_code ==
+      0);
+  std::vector<std::vector<std::string>> rows;
+  {
+    std::stringstream csv(read_file(dir / "samples.csv"));
+    for (std::string line; std::getline(csv, line);) {
+      std::vector<std::string> fields;
+      std::stringstream ss(line);
+      for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+      rows.push_back(fields);
+    }
+  }
+  REQUIRE(rows.size() == 49);
+  const std::vector<std::string>& header = rows[0];
+  for (int i : {0, 17, 47}) {
+    INFO("sample " << i);
+    const Result r = run("replay " + dir.string() + " --sample " + std::to_string(i) + " --json");
+    REQUIRE(r.exit_code == 0);
+    const json t = json::parse(r.out);
+    const std::vector<std::string>& row = rows[i + 1];
+    REQUIRE(row.size() == header.size());
+    CHECK(t["seed"] == 5);
+    CHECK(t["plan"] == "lhs");
+    const std::size_t n_inputs = header.size() - 5;  // index, inputs, life, mode, censored, class
+    REQUIRE(t["inputs"].size() == n_inputs);
+    for (std::size_t k = 1; k <= n_inputs; ++k) {
+      INFO(header[k]);
+      CHECK(t["inputs"][header[k]].get<double>() == std::stod(row[k]));  // bit for bit
+    }
+    CHECK(t["result"]["life_flights"].get<double>() == std::stod(row[n_inputs + 1]));
+    CHECK(t["result"]["mode"] == row[n_inputs + 2]);
+    CHECK(t["result"]["censored"].get<bool>() == (row[n_inputs + 3] == "1"));
+    CHECK(t["result"]["failure_class"] == row[n_inputs + 4]);
+  }
+  // The CONFIG form without the run's N would draw another valve: refused.
+  const Result no_n = run("replay " + kUq + " --sample 17 --seed 5");
+  CHECK(no_n.exit_code == 2);
+  CHECK_THAT(no_n.err, Catch::Contains("give --samples N"));
+  CHECK(no_n.out.empty());
+  // With the run's N the CONFIG form is the same sample.
+  const json with_n =
+      json::parse(run("replay " + kUq + " --sample 17 --seed 5 --samples 48 --json").out);
+  CHECK(with_n["inputs"] ==
+        json::parse(run("replay " + dir.string() + " --sample 17 --json").out)["inputs"]);
+  // The directory fixes seed, plan and N; the sample must be one the run drew.
+  const Result seed = run("replay " + dir.string() + " --sample 1 --seed 6");
+  CHECK(seed.exit_code == 2);
+  CHECK_THAT(seed.err, Catch::Contains("drop --seed"));
+  const Result beyond = run("replay " + dir.string() + " --sample 48");
+  CHECK(beyond.exit_code == 2);
+  CHECK_THAT(beyond.err, Catch::Contains("--sample 48 is out of range; allowed: 0 to 47"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("life --json on the paper config", "[cli]") {
   const Result r = run("life " + kPaper + " --json");
   REQUIRE(r.exit_code == 0);
@@ -164,9 +223,9 @@ TEST_CASE("run and the studies refuse an --out that cannot be a directory, befor
         "sweep " + kUq +
             " --param life.wear_density "
             "--values 7000 --samples 100",
-        "elasticity " + kUq + " --samples 100", "sobol " + kUq + " --base 8",
+        "elasticity " + kUq + " --samples 100", "sobol " + kUq + " --samples 8",
         "require " + kUq +
-            " --b10 1000 --vary life.trajectory.start_class --range 4,8 "
+            " --b10 1000 --param life.trajectory.start_class --range 4,8 "
             "--samples 100"}) {
     INFO(cmd);
     Result r = run(cmd + " --out " + file.string());

@@ -25,8 +25,10 @@ nlohmann::json without_timing(nlohmann::json j) {
 }  // namespace
 
 TEST_CASE("sobol: bit-identical JSON for 1 and 2 threads and Ishigami within 0.02", "[cli]") {
-  const Result one = run("sobol " + kIshigami + " --base 8192 --bootstrap 100 --threads 1 --json");
-  const Result two = run("sobol " + kIshigami + " --base 8192 --bootstrap 100 --threads 2 --json");
+  const Result one =
+      run("sobol " + kIshigami + " --samples 8192 --bootstrap 100 --threads 1 --json");
+  const Result two =
+      run("sobol " + kIshigami + " --samples 8192 --bootstrap 100 --threads 2 --json");
   REQUIRE(one.exit_code == 0);
   REQUIRE(two.exit_code == 0);
   const auto a = nlohmann::json::parse(one.out);
@@ -45,7 +47,7 @@ TEST_CASE("sobol: bit-identical JSON for 1 and 2 threads and Ishigami within 0.0
 
 TEST_CASE("sobol of the life model: identical JSON for 1 and 2 threads", "[cli]") {
   const std::string base =
-      "sobol " + kSource + "/configs/uq-baseline.toml --base 256 --bootstrap 50";
+      "sobol " + kSource + "/configs/uq-baseline.toml --samples 256 --bootstrap 50";
   const Result one = run(base + " --threads 1 --json --output log_life");
   const Result two = run(base + " --threads 2 --json --output log_life");
   REQUIRE(one.exit_code == 0);
@@ -60,7 +62,7 @@ TEST_CASE("sobol of the life model: identical JSON for 1 and 2 threads", "[cli]"
 TEST_CASE("sobol: linear config and out DIR", "[cli]") {
   const auto dir = temp_path("sobol_out");
   std::filesystem::remove_all(dir);
-  const Result r = run("sobol " + kLinear + " --base 4096 --bootstrap 50 --out " + dir.string());
+  const Result r = run("sobol " + kLinear + " --samples 4096 --bootstrap 50 --out " + dir.string());
   REQUIRE(r.exit_code == 0);
   CHECK_THAT(r.out, Catch::Contains("Sobol indices"));
   const auto j = nlohmann::json::parse(read_file(dir / "sobol.json"));
@@ -95,7 +97,7 @@ TEST_CASE("sobol / sweep / require: bad options exit 2 with a clear message", "[
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.err, Catch::Contains("life.trajectory.start_class = 20"));
   r = run("require " + kBaseline +
-          " --b10 1000 --vary life.trajectory.start_class --range 2,8 --confidence 0.3" + out);
+          " --b10 1000 --param life.trajectory.start_class --range 2,8 --confidence 0.3" + out);
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.err, Catch::Contains("--confidence"));
   CHECK_FALSE(std::filesystem::exists(dir));  // nothing written
@@ -124,13 +126,13 @@ TEST_CASE("sweep, elasticity and require write their JSON documents", "[cli]") {
   CHECK(fm["erosion"]["count"].get<int>() + fm["clamping"]["count"].get<int>() +
             fm["censored"]["count"].get<int>() ==
         300);
-  REQUIRE(run("elasticity " + kBaseline + " --params life.wear_density" + common).exit_code == 0);
+  REQUIRE(run("elasticity " + kBaseline + " --param life.wear_density" + common).exit_code == 0);
   const auto e = nlohmann::json::parse(read_file(dir / "elasticity.json"));
   REQUIRE(e["rows"].size() == 1);
   CHECK(e["rows"][0]["nominal"] == 7800.0);
   CHECK(e["rows"][0]["tornado"].is_null());
   REQUIRE(run("require " + kBaseline +
-              " --b10 30000 --vary life.trajectory.start_class --range 2,8" + common)
+              " --b10 30000 --param life.trajectory.start_class --range 2,8" + common)
               .exit_code == 0);
   const auto q = nlohmann::json::parse(read_file(dir / "require.json"));
   CHECK(q["search"] == "integer");

@@ -57,15 +57,15 @@ RunResult run(const Config& c, RunOverrides o) {
 
 TEST_CASE("results are bitwise identical for 1, 2 and 4 threads", "[monte_carlo]") {
   const Config c = load_config_string(kUq, "uq-baseline.toml");
-  for (const char* plan : {"mc", "lhs", "sobol"}) {
+  for (const char* plan : {"monte_carlo", "lhs", "sobol"}) {
     INFO("plan " << plan);
-    const RunResult r1 = run(c, {3000, 7, 1, plan});
-    const RunResult r2 = run(c, {3000, 7, 2, plan});
-    const RunResult r4 = run(c, {3000, 7, 4, plan});
+    const RunResult r1 = run(c, {4096, 7, 1, plan});
+    const RunResult r2 = run(c, {4096, 7, 2, plan});
+    const RunResult r4 = run(c, {4096, 7, 4, plan});
     CHECK(r1.accumulator == r2.accumulator);
     CHECK(r1.accumulator == r4.accumulator);
     CHECK(r1.trace == r4.trace);
-    CHECK(r1.accumulator.moments().n == 3000);
+    CHECK(r1.accumulator.moments().n == 4096);
   }
 }
 
@@ -77,7 +77,7 @@ TEST_CASE("fixed inputs with many particles reproduce the deterministic service 
       kPaper + "\n[monte_carlo]\nerosion_particles = 4096\nclamping_particles = 4096\n";
   const Config c = load_config_string(text, "paper-mc.toml");
   const ServiceLife det = deterministic_service_life(degradation_model(c), c.life.trajectory);
-  const RunResult r = run(c, {64, 3, 0, "mc"});
+  const RunResult r = run(c, {64, 3, 0, "monte_carlo"});
   const auto& m = r.accumulator.moments();
   CHECK(m.mean == Approx(det.flights).epsilon(0.002));
   CHECK(std::sqrt(m.variance()) < 0.002 * det.flights);
@@ -176,7 +176,7 @@ TEST_CASE("LHS and Sobol estimate a smooth mean better than plain Monte Carlo", 
     }
     return std::sqrt(sum / 8);
   };
-  const double mc = rmse("mc"), lhs = rmse("lhs"), sobol = rmse("sobol");
+  const double mc = rmse("monte_carlo"), lhs = rmse("lhs"), sobol = rmse("sobol");
   INFO("rmse mc " << mc << " lhs " << lhs << " sobol " << sobol);
   CHECK(lhs < mc / 3);
   CHECK(sobol < mc / 3);

@@ -181,7 +181,7 @@ TEST_CASE("sobol and sweep under mpirun -np 2 give the single-process JSON", "[m
     std::string command, file;
   };
   const Case cases[] = {
-      {"sobol " + kSource + "/configs/ishigami.toml --base 2048 --bootstrap 50", "sobol.json"},
+      {"sobol " + kSource + "/configs/ishigami.toml --samples 2048 --bootstrap 50", "sobol.json"},
       {"sweep " + kUq + " --param life.trajectory.start_class --values 5,7 --samples 3000",
        "sweep.json"}};
   for (const Case& c : cases) {
@@ -251,10 +251,9 @@ TEST_CASE("ranks that read another config or options are refused by name with ex
   CHECK_THAT(read_file(err), !Catch::Contains("config SHA-256:"));
   // Another plan with as many dimensions (uq-baseline's is lhs): the rank would fill its
   // batches from Monte-Carlo points; the dimension count alone could not tell.
-  CHECK(shell(timeout + mpirun(1) + " run " + kUq + args + rank1 + kUq + args + " --plan mc" +
-              tail) == 2);
-  CHECK_THAT(read_file(err),
-             Catch::Contains("plan: rank 0 latin_hypercube, this rank monte_carlo"));
+  CHECK(shell(timeout + mpirun(1) + " run " + kUq + args + rank1 + kUq + args +
+              " --plan monte_carlo" + tail) == 2);
+  CHECK_THAT(read_file(err), Catch::Contains("plan: rank 0 lhs, this rank monte_carlo"));
   fs::remove(other);
   fs::remove(err);
 }

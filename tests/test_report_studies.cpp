@@ -34,7 +34,7 @@ const fs::path& uq_dir() {
                 .exit_code == 0);
     REQUIRE(run("elasticity " + kUq + " --samples 500" + out).exit_code == 0);
     REQUIRE(run("require " + kUq +
-                " --b10 2000 --confidence 0.9 --vary life.trajectory.start_class --range 4,8 "
+                " --b10 2000 --confidence 0.9 --param life.trajectory.start_class --range 4,8 "
                 "--samples 500" +
                 out)
                 .exit_code == 0);
@@ -50,7 +50,7 @@ const fs::path& sobol_dir() {
     const fs::path d = temp_path("report_studies_sobol");
     fs::remove_all(d);
     REQUIRE(run("run " + kUq + " --samples 500 --out " + d.string()).exit_code == 0);
-    REQUIRE(run("sobol " + kIshigami + " --base 512 --out " + d.string()).exit_code == 0);
+    REQUIRE(run("sobol " + kIshigami + " --samples 512 --out " + d.string()).exit_code == 0);
     REQUIRE(run("report " + d.string() + " --quiet --date 2026-12-14").exit_code == 0);
     return d;
   }();
@@ -192,8 +192,9 @@ TEST_CASE("report draws the tornado, sweep curves and requirement of the studies
 TEST_CASE("report of a DIR with studies but no summary.json is an input error") {
   const fs::path d = temp_path("report_studies_only");
   fs::remove_all(d);
-  REQUIRE(run("sobol " + kIshigami + " --base 64 --bootstrap 20 --out " + d.string()).exit_code ==
-          0);
+  REQUIRE(
+      run("sobol " + kIshigami + " --samples 64 --bootstrap 20 --out " + d.string()).exit_code ==
+      0);
   const Result r = run("report " + d.string());
   CHECK(r.exit_code == 2);
   CHECK(r.err.find("summary.json") != std::string::npos);
