@@ -55,7 +55,7 @@ TEST_CASE("uq-baseline: classical Sobol S1 of the clearance equals its given-dat
           "[sobol]") {
   const Config c = load_config(std::string(SERVOLIFE_SOURCE_DIR) + "/configs/uq-baseline.toml");
   constexpr std::uint64_t kMc = 40000;
-  const PreparedRun run = prepare_run(c, {kMc, std::nullopt, std::nullopt, "mc"});
+  const PreparedRun run = prepare_run(c, {kMc, std::nullopt, std::nullopt, "monte_carlo"});
   const std::size_t d = run.inputs.size();
   std::size_t ic = d;
   for (std::size_t i = 0; i < d; ++i) {
