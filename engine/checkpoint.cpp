@@ -241,6 +241,7 @@ std::string encode_checkpoint(const CheckpointHeader& header, const PipelineStat
   write_identity(payload, header.identity);
   payload.put_string(header.config);
   payload.put(header.samples_csv_bytes);
+  payload.put_string(header.samples_csv_sha256);
   write_state(payload, state);
   ByteWriter file;
   for (char c : kMagic) file.put(c);
@@ -275,6 +276,7 @@ Checkpoint decode_checkpoint(std::string_view bytes) {
   c.header.identity = read_identity(r);
   c.header.config = r.get_string();
   c.header.samples_csv_bytes = r.get<std::uint64_t>();
+  c.header.samples_csv_sha256 = r.get_string();
   c.state = read_state(r);
   r.expect_end();
   return c;

@@ -5,8 +5,8 @@
 // DIR/checkpoint.bin, little-endian (engine/byte_io.hpp; doubles as their bit patterns):
 //   "SVLCHKPT" (8 bytes) | version u32 | payload size u64 | payload | SHA-256 of the payload
 //   (64 hex characters)
-// payload (version 2): RunIdentity (with the build's sample revision) | config path | samples.csv
-// byte count u64 (0: none) |
+// payload (version 3): RunIdentity (with the build's sample revision) | config path | samples.csv
+// byte count u64 (0: none) | SHA-256 of those samples.csv bytes (string; empty: none) |
 //   PipelineState (batches, accumulator, convergence trace, next trace count, stopping
 //   schedule).
 // Written atomically (write_file_atomic): a reader sees the old or the new checkpoint.
@@ -21,7 +21,7 @@
 
 namespace servolife {
 
-inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: RunIdentity::sample_revision
+inline constexpr std::uint32_t kCheckpointVersion = 3;  // 2: sample_revision; 3: samples_csv_sha256
 
 // What defines a run's result: a resumed run must match it exactly. Threads are not part
 // of it (they never change a bit).
@@ -59,6 +59,7 @@ struct CheckpointHeader {
   RunIdentity identity;
   std::string config;                   // the config path the run reports (summary "config")
   std::uint64_t samples_csv_bytes = 0;  // samples.csv bytes holding the state's rows; 0: none
+  std::string samples_csv_sha256;       // of those bytes: the rows are this run's (resume checks)
 };
 
 struct Checkpoint {

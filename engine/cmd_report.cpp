@@ -1,5 +1,6 @@
 // `servolife report DIR`: the reliability report of a run directory (written by
 // `servolife run CONFIG --out DIR`): DIR/report.html (self-contained) and DIR/report.md.
+#include <filesystem>
 #include <iostream>
 #include <optional>
 
@@ -12,6 +13,7 @@
 #include "engine/report_inputs.hpp"
 #include "engine/report_markdown.hpp"
 #include "engine/report_studies.hpp"
+#include "engine/run_dir.hpp"
 
 namespace servolife {
 
@@ -26,6 +28,8 @@ struct ReportOptions {
 }  // namespace
 
 void write_report(const std::string& dir, const std::optional<std::string>& date, bool quiet) {
+  // The files read must be those of the run DIR/manifest.json records (engine/run_dir.hpp).
+  if (std::filesystem::is_directory(dir)) check_run_dir_for_report(dir);
   const ReportInputs in = load_report_inputs(dir, report_date(date));
   // Both documents are built before either is written: nothing half-done on an error.
   const std::vector<ReportFigure> figures = report_figures(in);  // once for both documents
@@ -34,6 +38,7 @@ void write_report(const std::string& dir, const std::optional<std::string>& date
   const std::string markdown = report_markdown(in, figures, studies);
   write_file_atomic(in.dir / "report.html", html);
   write_file_atomic(in.dir / "report.md", markdown);
+  add_report_to_manifest(in.dir);
   if (!quiet) std::cout << fmt::format("wrote {0}/report.html and {0}/report.md\n", dir);
 }
 
@@ -47,7 +52,12 @@ void register_report_command(CLI::App& app) {
   cmd->add_option("--date", o->date,
                   "Report date to print (default: SOURCE_DATE_EPOCH if set, else now, UTC)");
   cmd->add_flag("--quiet", o->quiet, "Print nothing on success");
-  cmd->callback([o] { write_report(o->dir, o->date, o->quiet); });
+  cmd->callback([o] {
+    // Not while a run writes DIR (refused, naming its pid), nor two reports at once.
+    std::optional<RunDirLock> lock;
+    if (std::filesystem::is_directory(o->dir)) lock.emplace(o->dir, "report");
+    write_report(o->dir, o->date, o->quiet);
+  });
 }
 
 }  // namespace servolife

@@ -16,8 +16,10 @@
 #include "engine/mpi_run.hpp"
 #include "engine/output.hpp"
 #include "engine/progress.hpp"
+#include "engine/run_dir.hpp"
 #include "engine/run_setup.hpp"
 #include "engine/samples_csv.hpp"
+#include "engine/sha256.hpp"
 #include "engine/signals.hpp"
 
 namespace servolife {
@@ -39,6 +41,7 @@ struct RunOptions {
   bool report = false;
   std::uint64_t checkpoint_every = 0;
   std::string resume;
+  bool force = false;
 };
 
 // --resume DIR: the checkpoint, and the options it implies (config, seed, plan, N, output).
@@ -83,40 +86,74 @@ void report_interruption(const RunOptions& o, const RunResult& r, const Prepared
                            r.accumulator.count(), run.settings.stopping.samples, where);
 }
 
+// The final manifest: every file the run left, with its checksum.
+void write_final_manifest(const fs::path& dir, const RunIdentity& identity, bool interrupted,
+                          const std::string& summary_bytes, const SamplesCsv* csv) {
+  RunManifest m;
+  m.identity = identity;
+  m.state = interrupted ? RunState::interrupted : RunState::complete;
+  m.set("config.toml", identity.config_sha256);  // the SHA-256 of the config text it holds
+  m.set("summary.json", sha256_hex(summary_bytes));
+  if (csv) m.set("samples.csv", csv->sha256());
+  if (interrupted) m.set("checkpoint.bin", file_sha256(checkpoint_path(dir)));
+  write_manifest(dir, m);
+}
+
 void run_monte_carlo(RunOptions o) {
+  const bool root = is_output_rank();
+  if (o.force && !o.resume.empty()) {
+    throw InputError("--force starts a new run and --resume continues one: give one of them");
+  }
+  // Rank 0 holds the run directory for the whole run: the lock before anything in it is read.
+  std::optional<RunDirLock> lock;
+  if (root && !o.resume.empty() && fs::is_directory(o.resume)) lock.emplace(o.resume, "run");
   const std::optional<Checkpoint> ck = apply_resume(o);
   if (o.config.empty()) throw InputError("run: give a CONFIG file or --resume DIR");
   if (o.checkpoint_every > 0 && o.out.empty()) throw InputError("--checkpoint-every needs --out");
+  if (o.force && o.out.empty()) throw InputError("--force needs --out DIR");
   const Config c = load_config(o.config);
   if (o.report && o.out.empty()) throw InputError("--report needs --out DIR");
   if (o.samples_csv && o.out.empty()) throw InputError("--samples-csv needs --out DIR");
-  const bool root = is_output_rank();
   if (root) check_output_dir(o.out);
   PreparedRun run = prepare_run(c, {o.samples, o.seed, o.threads, o.plan});
   const RunIdentity identity =
       run_identity(run.meta.plan, run.meta.requested_samples, run.settings);
   if (ck) {
     check_same_run(*ck, identity, o.resume);
+    if (root) check_run_dir_for_resume(o.out, ck->header.identity);
     run.meta.config = ck->header.config;  // as the run that started reported it
     run.settings.resume = &ck->state;
   }
+  const bool writes = root && !o.out.empty();
   std::unique_ptr<SamplesCsv> csv;
-  if (o.samples_csv && root) {
-    create_output_dir(o.out);
-    const fs::path path = fs::path(o.out) / "samples.csv";
-    csv = ck ? std::make_unique<SamplesCsv>(path, run, ck->header.samples_csv_bytes)
-             : std::make_unique<SamplesCsv>(path, run);
-    run.settings.on_sample = [&csv](std::uint64_t i, const SampleResult& r) { csv->add(i, r); };
+  if (writes && ck && o.samples_csv) {  // checked before anything in DIR changes
+    csv = std::make_unique<SamplesCsv>(fs::path(o.out) / "samples.csv", run,
+                                       ck->header.samples_csv_bytes, ck->header.samples_csv_sha256);
   }
-  if (!o.out.empty() && root) {
-    create_output_dir(o.out);
+  if (writes) {
+    if (!ck) {
+      create_output_dir(o.out);
+      lock.emplace(o.out, "run");
+      clear_for_new_run(o.out, o.force);
+    }
+    // Written first: until the final manifest, DIR's files are those of an unfinished run.
+    write_manifest(o.out, running_manifest(identity));
+    if (csv) csv->reopen();
+    if (o.samples_csv && !ck)
+      csv = std::make_unique<SamplesCsv>(fs::path(o.out) / "samples.csv", run);
     // The config as read, beside its results: `report` and `--resume` work from DIR alone.
     if (!ck) write_file_atomic(fs::path(o.out) / "config.toml", c.source_text);
-    const CheckpointHeader header{identity, run.meta.config, 0};
+    if (csv) {
+      run.settings.on_sample = [&csv](std::uint64_t i, const SampleResult& r) { csv->add(i, r); };
+    }
+    const CheckpointHeader header{identity, run.meta.config, 0, {}};
     run.settings.checkpoint_every = o.checkpoint_every;
     run.settings.on_checkpoint = [&csv, header, dir = o.out](const PipelineState& state) {
       CheckpointHeader h = header;
-      if (csv) h.samples_csv_bytes = csv->flush();
+      if (csv) {
+        h.samples_csv_bytes = csv->flush();
+        h.samples_csv_sha256 = csv->sha256();
+      }
       write_checkpoint(checkpoint_path(dir), h, state);
     };
   }
@@ -129,14 +166,16 @@ void run_monte_carlo(RunOptions o) {
   const LifeAnalysis life = analyze_lives(result, stats);
   nlohmann::json summary = summary_json(run.meta, run.inputs, result, stats, life);
   summary["interrupted"] = interrupted;
-  if (root && !o.out.empty()) {
-    write_file_atomic(fs::path(o.out) / "summary.json", summary.dump(2) + "\n");
+  const std::string summary_bytes = summary.dump(2) + "\n";
+  if (writes) {
+    write_file_atomic(fs::path(o.out) / "summary.json", summary_bytes);
     if (csv) csv->commit();
     std::error_code ec;
     if (!interrupted) fs::remove(checkpoint_path(o.out), ec);  // the run is complete
+    write_final_manifest(o.out, identity, interrupted, summary_bytes, csv.get());
   }
   if (root && o.json) {
-    std::cout << summary.dump(2) << '\n';
+    std::cout << summary_bytes;
   } else if (root) {
     std::cout << summary_text(run.meta, run.inputs, result, stats, life);
     if (!o.out.empty()) std::cout << fmt::format("wrote {}/summary.json\n", o.out);
@@ -176,6 +215,9 @@ void register_run_command(CLI::App& app) {
   cmd->add_option("--resume", o->resume,
                   "Continue the run saved in DIR (DIR/checkpoint.bin, DIR/config.toml); the "
                   "result equals the uninterrupted run's");
+  cmd->add_flag("--force", o->force,
+                "Into a --out DIR holding another run's files: remove them first (only the "
+                "files DIR/manifest.json lists); without it such a run is refused");
   cmd->add_flag("--json", o->json, "Print summary.json on stdout instead of the readable summary");
   cmd->add_flag("--progress", o->progress,
                 "Show progress on stderr even when it is not a terminal");

@@ -77,6 +77,12 @@ struct PipelineState {
   bool operator==(const PipelineState&) const = default;
 };
 
+// Periodic checkpoints are at least n / kCheckpointSpacing samples apart (n the samples done):
+// a checkpoint rewrites the whole state, which grows with n, so all of a run's checkpoints
+// together cost at most kCheckpointSpacing + 1 times its last one; a kill loses at most
+// 1 / (kCheckpointSpacing + 1) of the samples done.
+inline constexpr std::uint64_t kCheckpointSpacing = 8;
+
 struct RunSettings {
   std::uint64_t seed = 1;
   std::size_t batch_size = 1024;  // samples per batch (>= 1)
@@ -98,8 +104,9 @@ struct RunSettings {
   // stopping rule and accumulator settings as the run that saved it; the caller checks).
   const PipelineState* resume = nullptr;
   // Called from the serial stage with the state at a batch boundary: after every
-  // checkpoint_every samples (0: never; rounded up to the next batch boundary), and when the
-  // stop flag cuts the run (the state before the cut, without the final trace point).
+  // max(checkpoint_every, n / kCheckpointSpacing) samples, n the samples done (0: never;
+  // rounded up to the next batch boundary), and when the stop flag cuts the run (the state
+  // before the cut, without the final trace point).
   std::uint64_t checkpoint_every = 0;
   std::function<void(const PipelineState& state)> on_checkpoint;
 };

@@ -30,7 +30,14 @@ RunSink::RunSink(const RunSettings& settings, ProgressSink* progress, Clock::tim
       t0_(t0),
       state_(initial_state(settings)),
       monitor_(settings.stopping, state_.next_check) {
-  if (s_.checkpoint_every > 0) next_checkpoint_ = state_.accumulator.count() + s_.checkpoint_every;
+  if (s_.checkpoint_every > 0) next_checkpoint_ = checkpoint_after(state_.accumulator.count());
+}
+
+std::uint64_t RunSink::checkpoint_after(std::uint64_t n) const {
+  // A checkpoint writes the whole state, which grows with n (the exact failure lives): at
+  // least n / kCheckpointSpacing samples apart, the checkpoints of a run cost at most
+  // kCheckpointSpacing + 1 times its last one in all, whatever checkpoint_every asks.
+  return n + std::max(s_.checkpoint_every, n / kCheckpointSpacing);
 }
 
 double RunSink::seconds() const {
@@ -79,7 +86,7 @@ void RunSink::maybe_checkpoint() {
   if (s_.checkpoint_every == 0 || !s_.on_checkpoint) return;
   if (state_.accumulator.count() < next_checkpoint_) return;
   s_.on_checkpoint(state_);
-  next_checkpoint_ = state_.accumulator.count() + s_.checkpoint_every;
+  next_checkpoint_ = checkpoint_after(state_.accumulator.count());
 }
 
 void RunSink::finish() {

@@ -43,6 +43,7 @@ class RunSink {
   void stop(StopReason reason);
   void record_trace();
   void maybe_checkpoint();
+  std::uint64_t checkpoint_after(std::uint64_t n) const;  // the next checkpoint's sample count
   ProgressUpdate update(double elapsed) const;
 
   const RunSettings& s_;

@@ -1,5 +1,6 @@
 #include "engine/sha256.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 
@@ -55,25 +56,44 @@ void compress(std::array<std::uint32_t, 8>& h, const unsigned char* block) {
 
 }  // namespace
 
-std::string sha256_hex(std::string_view bytes) {
-  std::array<std::uint32_t, 8> h = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
-                                    0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
+void Sha256::update(std::string_view bytes) {
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
-  const std::size_t n = bytes.size();
-  std::size_t i = 0;
-  for (; i + 64 <= n; i += 64) compress(h, data + i);
+  std::size_t n = bytes.size();
+  total_ += n;
+  if (used_ > 0) {
+    const std::size_t take = std::min(n, block_.size() - used_);
+    std::copy(data, data + take, block_.data() + used_);
+    used_ += take;
+    data += take;
+    n -= take;
+    if (used_ < block_.size()) return;
+    compress(h_, block_.data());
+    used_ = 0;
+  }
+  for (; n >= 64; data += 64, n -= 64) compress(h_, data);
+  std::copy(data, data + n, block_.data());
+  used_ = n;
+}
+
+std::string Sha256::hex() const {
+  std::array<std::uint32_t, 8> h = h_;
   std::array<unsigned char, 128> tail{};
-  const std::size_t rest = n - i;
-  for (std::size_t j = 0; j < rest; ++j) tail[j] = data[i + j];
-  tail[rest] = 0x80;
-  const std::size_t tail_len = rest + 9 <= 64 ? 64 : 128;
-  const std::uint64_t bits = static_cast<std::uint64_t>(n) * 8;
+  std::copy(block_.data(), block_.data() + used_, tail.data());
+  tail[used_] = 0x80;
+  const std::size_t tail_len = used_ + 9 <= 64 ? 64 : 128;
+  const std::uint64_t bits = total_ * 8;
   for (int j = 0; j < 8; ++j) tail[tail_len - 1 - j] = static_cast<unsigned char>(bits >> (8 * j));
   compress(h, tail.data());
   if (tail_len == 128) compress(h, tail.data() + 64);
   std::string out;
   for (auto word : h) out += fmt::format("{:08x}", word);
   return out;
+}
+
+std::string sha256_hex(std::string_view bytes) {
+  Sha256 s;
+  s.update(bytes);
+  return s.hex();
 }
 
 }  // namespace servolife

@@ -54,7 +54,7 @@ cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DSERVOLIFE_WERROR=$
 cmake --build "$build_dir" -j "$jobs"
 
 case "$mode" in
-  run)  "$build_dir/servolife" run "$root/configs/baseline.toml" --out "$root/out/baseline" ;;
+  run)  "$build_dir/servolife" run "$root/configs/baseline.toml" --out "$root/out/baseline" --force ;;
   test) ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" ;;
   build) ;;
 esac

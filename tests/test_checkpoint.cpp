@@ -3,6 +3,10 @@
 // equal bit for bit to the uninterrupted run, at 1 and 2 threads and across thread counts.
 // The expected values are the uninterrupted runs themselves (an independent execution path:
 // no resume), compared with == on every double.
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -10,6 +14,7 @@
 
 #include <fmt/format.h>
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
 #include "engine/checkpoint.hpp"
@@ -193,7 +198,7 @@ TEST_CASE("checkpoint files: header round-trip, corrupt, truncated and other ver
   CHECK_THAT(revision[0], Catch::StartsWith("sample revision") &&
                               Catch::EndsWith(fmt::format("checkpoint {}, this run {}",
                                                           kSampleRevision - 1, kSampleRevision)));
-  CHECK(decode_checkpoint(encode_checkpoint(CheckpointHeader{older, h.config, 0}, states[1]))
+  CHECK(decode_checkpoint(encode_checkpoint(CheckpointHeader{older, h.config, 0, {}}, states[1]))
             .header.identity.sample_revision == kSampleRevision - 1);
 }
 
@@ -267,7 +272,9 @@ TEST_CASE("run --resume refuses corrupt checkpoints and other runs (exit 2)", "[
   (void)run_samples(s, *prep.evaluator, *prep.plan);
   REQUIRE_FALSE(states.empty());
   const CheckpointHeader h{run_identity(prep.meta.plan, prep.meta.requested_samples, prep.settings),
-                           servolife::test::kBaseline, 0};
+                           servolife::test::kBaseline,
+                           0,
+                           {}};
   const std::string good = encode_checkpoint(h, states[0]);
 
   std::string corrupt = good;
@@ -289,4 +296,114 @@ TEST_CASE("run --resume refuses corrupt checkpoints and other runs (exit 2)", "[
   CHECK_THAT(other.err, Catch::Contains("seed: checkpoint"));
   CHECK_THAT(other.err, Catch::Contains("batch size: checkpoint 256"));
   fs::remove_all(dir);
+}
+
+TEST_CASE("checkpoints are at least n/8 samples apart: their total cost is linear in N",
+          "[checkpoint]") {
+  // --checkpoint-every 1 once wrote the whole state after every batch: a cost quadratic in
+  // N. Now each checkpoint follows the last after max(K, n / kCheckpointSpacing) samples.
+  RunSettings s = settings(StoppingRule::fixed(300000), 1);
+  s.checkpoint_every = 1;
+  std::vector<std::uint64_t> at;
+  s.on_checkpoint = [&at](const PipelineState& st) { at.push_back(st.accumulator.count()); };
+  (void)run_samples(s, kEval, kPlan);
+  REQUIRE(at.size() >= 2);
+  std::uint64_t total = 0;
+  for (std::size_t k = 0; k < at.size(); ++k) {
+    total += at[k];
+    if (k == 0) continue;
+    const std::uint64_t gap = std::max<std::uint64_t>(1, at[k - 1] / kCheckpointSpacing);
+    CHECK(at[k] - at[k - 1] >= gap);
+    CHECK(at[k] - at[k - 1] < gap + 512);  // the next batch boundary (batches of 512)
+  }
+  // The state written in all, in samples: at most (spacing + 1) x N (a geometric series),
+  // against N^2 / (2 x 512) = 8.8e7 when every batch was checkpointed.
+  CHECK(total <= (kCheckpointSpacing + 1) * 300000);
+  CHECK(at.size() < 60);
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kUq = SERVOLIFE_SOURCE_DIR "/configs/uq-baseline.toml";
+
+// A run of uq-baseline killed (the test hook, just before summary.json's rename) after its
+// periodic checkpoints: DIR holds checkpoint.bin (at 4,096 samples), samples.csv.tmp and a
+// manifest saying "running", as after a SIGKILL.
+void killed_run(const fs::path& dir, const std::string& args) {
+  fs::remove_all(dir);
+  const std::string cmd = "exec env SERVOLIFE_TEST_KILL_BEFORE_RENAME=summary.json " +
+                          servolife::test::kBinary + " run " + kUq + " " + args +
+                          " --samples-csv --checkpoint-every 2048 --out " + dir.string() +
+                          " >/dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  REQUIRE(WIFSIGNALED(status));
+  REQUIRE(fs::exists(dir / "checkpoint.bin"));
+  REQUIRE(fs::exists(dir / "samples.csv.tmp"));
+}
+
+void copy_over(const fs::path& from, const fs::path& to) {
+  fs::copy_file(from, to, fs::copy_options::overwrite_existing);
+}
+
+}  // namespace
+
+TEST_CASE("run --resume refuses a checkpoint or samples.csv of another run, naming it",
+          "[checkpoint][cli][rundir]") {
+  using servolife::test::read_file;
+  using servolife::test::run;
+  const fs::path a = servolife::test::temp_path("stranger_a");
+  const fs::path seed = servolife::test::temp_path("stranger_seed");
+  const fs::path n = servolife::test::temp_path("stranger_n");
+  const fs::path saved = servolife::test::temp_path("stranger_saved");
+  const fs::path ref = servolife::test::temp_path("stranger_ref");
+  killed_run(a, "--samples 6000 --seed 8");
+  killed_run(seed, "--samples 6000 --seed 7");  // same config, another seed
+  killed_run(n, "--samples 7000 --seed 8");     // same config, another N
+  fs::remove_all(saved);
+  fs::copy(a, saved);
+
+  // Another run's checkpoint copied in: the manifest records another run.
+  copy_over(seed / "checkpoint.bin", a / "checkpoint.bin");
+  const auto r1 = run("run --resume " + a.string());
+  CHECK(r1.exit_code == 2);
+  CHECK_THAT(r1.err, Catch::Contains("a checkpoint of another run") &&
+                         Catch::Contains("seed: manifest.json 8, checkpoint.bin 7"));
+  copy_over(n / "checkpoint.bin", a / "checkpoint.bin");
+  const auto r2 = run("run --resume " + a.string());
+  CHECK(r2.exit_code == 2);
+  CHECK_THAT(r2.err, Catch::Contains("samples: manifest.json 6000, checkpoint.bin 7000"));
+  // The checkpoint and the manifest both copied: the rows of samples.csv.tmp are not the
+  // checkpoint's (once a 200,007-row splice of two runs).
+  copy_over(seed / "checkpoint.bin", a / "checkpoint.bin");
+  copy_over(seed / "manifest.json", a / "manifest.json");
+  const auto r3 = run("run --resume " + a.string());
+  CHECK(r3.exit_code == 2);
+  CHECK_THAT(r3.err, Catch::Contains((a / "samples.csv.tmp").string() + ": its first") &&
+                         Catch::Contains("rows of another run"));
+  // Its own checkpoint and manifest, another run's rows.
+  copy_over(saved / "checkpoint.bin", a / "checkpoint.bin");
+  copy_over(saved / "manifest.json", a / "manifest.json");
+  copy_over(seed / "samples.csv.tmp", a / "samples.csv.tmp");
+  const auto r4 = run("run --resume " + a.string());
+  CHECK(r4.exit_code == 2);
+  CHECK_THAT(r4.err, Catch::Contains("rows of another run"));
+  // Nothing was changed by the refusals: with its own files it resumes to the result of the
+  // uninterrupted run (the reference).
+  copy_over(saved / "samples.csv.tmp", a / "samples.csv.tmp");
+  CHECK(read_file(a / "manifest.json") == read_file(saved / "manifest.json"));
+  const auto ok = run("run --resume " + a.string());
+  REQUIRE(ok.exit_code == 0);
+  fs::remove_all(ref);
+  REQUIRE(run("run " + kUq + " --samples 6000 --seed 8 --samples-csv --out " + ref.string())
+              .exit_code == 0);
+  CHECK(read_file(a / "samples.csv") == read_file(ref / "samples.csv"));
+  auto summary = [&](const fs::path& d) {
+    nlohmann::json j = nlohmann::json::parse(read_file(d / "summary.json"));
+    j.erase("timing");
+    return j;
+  };
+  CHECK(summary(a) == summary(ref));
+  CHECK(nlohmann::json::parse(read_file(a / "manifest.json"))["state"] == "complete");
+  for (const auto& d : {a, seed, n, saved, ref}) fs::remove_all(d);
 }

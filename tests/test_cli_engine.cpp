@@ -1,5 +1,11 @@
 // The Monte-Carlo and life commands of the built binary (run, life, replay, curves): output
 // documents, determinism across thread counts, and input errors (exit 2, nothing written).
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
+#include "engine/sha256.hpp"
 #include "engine/version.hpp"
 #include "regex_support.hpp"
 
@@ -205,4 +212,204 @@ TEST_CASE("run: sampled inputs that can break a cross-field condition are reject
   CHECK_THAT(r.err, Catch::Contains("bad.toml:") &&
                         Catch::Contains("\"clamping.geometry.eccentricity_um\" = 3.5 µm") &&
                         Catch::Contains("must be below the clearance 3 µm"));
+}
+
+// ---- Run directories: another run's files, the lock, temporaries, interrupted states ----
+
+namespace {
+
+namespace fs = std::filesystem;
+
+json manifest_of(const fs::path& dir) {
+  return json::parse(read_file(dir / "manifest.json"));
+}
+
+// Holds DIR/.servolife.lock as a running servolife does (flock, its pid in the file).
+class HeldLock {
+ public:
+  explicit HeldLock(const fs::path& dir) {
+    fs::create_directories(dir);
+    fd_ = ::open((dir / ".servolife.lock").c_str(), O_RDWR | O_CREAT, 0666);
+    REQUIRE(fd_ >= 0);
+    REQUIRE(::flock(fd_, LOCK_EX | LOCK_NB) == 0);
+    const std::string pid = std::to_string(::getpid()) + "\n";
+    REQUIRE(::ftruncate(fd_, 0) == 0);
+    REQUIRE(::write(fd_, pid.data(), pid.size()) == static_cast<ssize_t>(pid.size()));
+  }
+  ~HeldLock() { ::close(fd_); }
+  HeldLock(const HeldLock&) = delete;
+  HeldLock& operator=(const HeldLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+}  // namespace
+
+TEST_CASE("run: a directory holding another run's files is refused unless --force",
+          "[cli][rundir]") {
+  // Before manifests, a second run with fewer samples and no --samples-csv left the first
+  // run's samples.csv beside its own summary: `report` then described both runs at once.
+  const fs::path dir = temp_path("rundir_other");
+  fs::remove_all(dir);
+  REQUIRE(run("run " + kUq + " --samples 5000 --samples-csv --out " + dir.string()).exit_code == 0);
+  const json first = manifest_of(dir);
+  CHECK(first["state"] == "complete");
+  CHECK(first["run"]["requested_samples"] == 5000);
+  // Every file of the run is listed with its SHA-256 (the config's is the run's config SHA).
+  for (const std::string name : {"config.toml", "summary.json", "samples.csv"}) {
+    CHECK(first["files"][name] == servolife::sha256_hex(read_file(dir / name)));
+  }
+  CHECK(first["files"]["config.toml"] ==
+        json::parse(read_file(dir / "summary.json"))["config_sha256"]);
+  const std::string first_summary = read_file(dir / "summary.json");
+  std::ofstream(dir / "notes.txt") << "the user's own file\n";
+
+  const Result again = run("run " + kUq + " --samples 3000 --out " + dir.string());
+  CHECK(again.exit_code == 2);
+  CHECK_THAT(again.err, Catch::Contains("holds the files of another run: config.toml, "
+                                        "manifest.json, samples.csv, summary.json"));
+  CHECK_THAT(again.err, Catch::Contains("5000 samples") && Catch::Contains("--force"));
+  CHECK(read_file(dir / "summary.json") == first_summary);  // nothing of it touched
+
+  const Result forced = run("run " + kUq + " --samples 3000 --force --out " + dir.string());
+  REQUIRE(forced.exit_code == 0);
+  CHECK_FALSE(fs::exists(dir / "samples.csv"));  // the first run's, removed
+  CHECK(json::parse(read_file(dir / "summary.json"))["samples"] == 3000);
+  CHECK(read_file(dir / "notes.txt") == "the user's own file\n");  // never removed
+  const json second = manifest_of(dir);
+  CHECK(second["run"]["requested_samples"] == 3000);
+  CHECK_FALSE(second["files"].contains("samples.csv"));
+  CHECK(run("report " + dir.string() + " --quiet").exit_code == 0);
+  CHECK(manifest_of(dir)["files"]["report.html"] ==
+        servolife::sha256_hex(read_file(dir / "report.html")));
+
+  // A samples.csv of another run copied in: `report` refuses it by name.
+  const fs::path other = temp_path("rundir_other_b");
+  fs::remove_all(other);
+  REQUIRE(run("run " + kUq + " --samples 2000 --samples-csv --out " + other.string()).exit_code ==
+          0);
+  fs::copy_file(other / "samples.csv", dir / "samples.csv");
+  const Result stranger = run("report " + dir.string() + " --quiet");
+  CHECK(stranger.exit_code == 2);
+  CHECK_THAT(stranger.err,
+             Catch::Contains((dir / "samples.csv").string() + ": not a file of the run in"));
+
+  // Files no manifest lists (a directory of an older servolife, or the user's own config
+  // there): refused, and --force does not remove them either.
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "config.toml") << "# the user's config\n";
+  const Result unlisted = run("run " + kUq + " --samples 1000 --force --out " + dir.string());
+  CHECK(unlisted.exit_code == 2);
+  CHECK_THAT(unlisted.err, Catch::Contains("config.toml is not listed as regular files of a run"));
+  CHECK(read_file(dir / "config.toml") == "# the user's config\n");
+  fs::remove_all(dir);
+  fs::remove_all(other);
+}
+
+TEST_CASE("run and report: one process at a time in a run directory (exit 2 naming the pid)",
+          "[cli][rundir]") {
+  const fs::path dir = temp_path("rundir_lock");
+  fs::remove_all(dir);
+  REQUIRE(run("run " + kUq + " --samples 1000 --out " + dir.string()).exit_code == 0);
+  const std::string summary = read_file(dir / "summary.json");
+  {
+    const HeldLock lock(dir);
+    const std::string holder =
+        "in use by another servolife process (pid " + std::to_string(::getpid()) + ",";
+    const Result r = run("run " + kUq + " --samples 1000 --force --out " + dir.string());
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.err, Catch::Contains(holder));
+    const Result resume = run("run --resume " + dir.string());
+    CHECK(resume.exit_code == 2);
+    CHECK_THAT(resume.err, Catch::Contains(holder));
+    // `report` while a run holds the directory: refused (it would read a half-changed run).
+    const Result report = run("report " + dir.string() + " --quiet");
+    CHECK(report.exit_code == 2);
+    CHECK_THAT(report.err, Catch::Contains(holder));
+    CHECK(read_file(dir / "summary.json") == summary);
+    CHECK_FALSE(fs::exists(dir / "report.html"));
+  }
+  CHECK(run("run " + kUq + " --samples 1000 --force --out " + dir.string()).exit_code == 0);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("run: temporaries never follow a symbolic link planted under a predictable name",
+          "[cli][rundir]") {
+  const fs::path dir = temp_path("rundir_symlink");
+  const fs::path victim = temp_path("rundir_victim.txt");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(victim) << "precious\n";
+  for (const std::string name : {"summary.json", "config.toml", "checkpoint.bin", "manifest.json",
+                                 "report.html", "report.md"}) {
+    fs::create_symlink(victim, dir / (name + ".tmp"));
+  }
+  REQUIRE(
+      run("run " + kUq + " --samples 3000 --checkpoint-every 1024 --report --out " + dir.string())
+          .exit_code == 0);
+  CHECK(read_file(victim) == "precious\n");
+  CHECK(fs::is_symlink(dir / "summary.json.tmp"));  // not ours: left alone
+  // No temporary of the run is left behind.
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    CHECK_FALSE((name.front() == '.' && name.ends_with(".tmp")));
+  }
+  // samples.csv.tmp is the one fixed name (a resumed run continues it): a link there is refused.
+  const fs::path fresh = temp_path("rundir_symlink_csv");
+  fs::remove_all(fresh);
+  fs::create_directories(fresh);
+  fs::create_symlink(victim, fresh / "samples.csv.tmp");
+  const Result r = run("run " + kUq + " --samples 1000 --samples-csv --out " + fresh.string());
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::Contains("samples.csv.tmp"));
+  CHECK(read_file(victim) == "precious\n");
+  fs::remove_all(dir);
+  fs::remove_all(fresh);
+  fs::remove(victim);
+}
+
+TEST_CASE("report: a run killed before its last rename, or files of two runs, are refused",
+          "[cli][rundir]") {
+  const fs::path dir = temp_path("rundir_killed");
+  fs::remove_all(dir);
+  REQUIRE(run("run " + kUq + " --samples 2000 --seed 5 --out " + dir.string()).exit_code == 0);
+  // The state a SIGKILL between config.toml and summary.json leaves (the test hook kills the
+  // process just before summary.json's rename): the new run's config, no summary of it.
+  const std::string env = "exec env SERVOLIFE_TEST_KILL_BEFORE_RENAME=summary.json ";
+  const std::string cmd = env + kBinary + " run " + kUq +
+                          " --samples 3000 --seed 7 --force --out " + dir.string() +
+                          " >/dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  REQUIRE(WIFSIGNALED(status));
+  REQUIRE(WTERMSIG(status) == SIGKILL);
+  CHECK(manifest_of(dir)["state"] == "running");
+  CHECK(manifest_of(dir)["run"]["seed"] == 7);
+  CHECK_FALSE(fs::exists(dir / "summary.json"));  // the other run's was removed first
+  const Result report = run("report " + dir.string() + " --quiet");
+  CHECK(report.exit_code == 2);
+  CHECK_THAT(report.err, Catch::Contains("the run has not finished"));
+  CHECK_FALSE(fs::exists(dir / "report.html"));
+
+  // Constructed: a complete run's directory with another config.toml, or another run's
+  // summary.json, put beside the other files.
+  REQUIRE(run("run " + kUq + " --samples 2000 --force --out " + dir.string()).exit_code == 0);
+  const fs::path other = temp_path("rundir_killed_b");
+  fs::remove_all(other);
+  REQUIRE(run("run " + kUq + " --samples 2000 --seed 9 --out " + other.string()).exit_code == 0);
+  const std::string config = read_file(dir / "config.toml");
+  std::ofstream(dir / "config.toml") << config << "# edited\n";
+  const Result config_report = run("report " + dir.string() + " --quiet");
+  CHECK(config_report.exit_code == 2);
+  CHECK_THAT(config_report.err,
+             Catch::Contains((dir / "config.toml").string() + ": not the file of the run"));
+  std::ofstream(dir / "config.toml") << config;
+  fs::copy_file(other / "summary.json", dir / "summary.json", fs::copy_options::overwrite_existing);
+  const Result summary_report = run("report " + dir.string() + " --quiet");
+  CHECK(summary_report.exit_code == 2);
+  CHECK_THAT(summary_report.err,
+             Catch::Contains((dir / "summary.json").string() + ": not the file of the run"));
+  fs::remove_all(dir);
+  fs::remove_all(other);
 }

@@ -3,7 +3,9 @@
 // threads, with a fixed N and with a stopping target; a killed rank fails the job without
 // a hang and --resume from rank 0's last checkpoint completes it identically. The expected
 // outputs are the single-process runs of the same config and seed.
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -256,5 +258,31 @@ TEST_CASE("ranks that read another config or options are refused by name with ex
   CHECK_THAT(read_file(err),
              Catch::Contains("plan: rank 0 latin_hypercube, this rank monte_carlo"));
   fs::remove(other);
+  fs::remove(err);
+}
+
+TEST_CASE("under mpirun, rank 0 holds the run directory's lock: a held lock ends the job",
+          "[mpi][rundir]") {
+  const fs::path dir = temp_path("mpi_lock");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // Held as a running servolife holds it (flock, its pid in the file).
+  const int fd = ::open((dir / ".servolife.lock").c_str(), O_RDWR | O_CREAT, 0666);
+  REQUIRE(fd >= 0);
+  REQUIRE(::flock(fd, LOCK_EX | LOCK_NB) == 0);
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  REQUIRE(::write(fd, pid.data(), pid.size()) == static_cast<ssize_t>(pid.size()));
+  const fs::path err = temp_path("mpi_lock_stderr.txt");
+  const std::string run_cmd = "timeout 60 " + mpirun(2) + " run " + kUq +
+                              " --samples 2000 --threads 1 --out " + dir.string();
+  CHECK(shell(run_cmd + " 2>" + err.string() + " >/dev/null") == 2);
+  CHECK_THAT(read_file(err), Catch::Contains("in use by another servolife process (pid " +
+                                             std::to_string(::getpid())));
+  CHECK_FALSE(fs::exists(dir / "summary.json"));
+  ::close(fd);
+  // Released: the job runs, and rank 0 alone wrote the manifest of a complete run.
+  CHECK(shell(run_cmd + " >/dev/null 2>&1") == 0);
+  CHECK_THAT(read_file(dir / "manifest.json"), Catch::Contains("\"state\": \"complete\""));
+  fs::remove_all(dir);
   fs::remove(err);
 }
