@@ -388,6 +388,15 @@ TEST_CASE("run --resume refuses a checkpoint or samples.csv of another run, nami
   const auto r4 = run("run --resume " + a.string());
   CHECK(r4.exit_code == 2);
   CHECK_THAT(r4.err, Catch::Contains("rows of another run"));
+  // samples.csv.tmp replaced by a symbolic link (to its own rows): never opened through it.
+  fs::remove(a / "samples.csv.tmp");
+  fs::create_symlink(saved / "samples.csv.tmp", a / "samples.csv.tmp");
+  const std::string rows = read_file(saved / "samples.csv.tmp");
+  const auto r5 = run("run --resume " + a.string());
+  CHECK(r5.exit_code == 2);
+  CHECK_THAT(r5.err, Catch::Contains("a symbolic link: not followed"));
+  CHECK(read_file(saved / "samples.csv.tmp") == rows);
+  fs::remove(a / "samples.csv.tmp");
   // Nothing was changed by the refusals: with its own files it resumes to the result of the
   // uninterrupted run (the reference).
   copy_over(saved / "samples.csv.tmp", a / "samples.csv.tmp");
