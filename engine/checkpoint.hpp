@@ -5,8 +5,8 @@
 // DIR/checkpoint.bin, little-endian (engine/byte_io.hpp; doubles as their bit patterns):
 //   "SVLCHKPT" (8 bytes) | version u32 | payload size u64 | payload | SHA-256 of the payload
 //   (64 hex characters)
-// payload (version 2): RunIdentity (with the build's sample revision) | config path | samples.csv
-// byte count u64 (0: none) |
+// payload (version 3): RunIdentity (with the build's sample revision) | config path | samples.csv
+// byte count u64 (0: none) | SHA-256 of those samples.csv bytes (string; empty: none) |
 //   PipelineState (batches, accumulator, convergence trace, next trace count, stopping
 //   schedule).
 // Written atomically (write_file_atomic): a reader sees the old or the new checkpoint.
@@ -21,7 +21,8 @@
 
 namespace servolife {
 
-// 2: RunIdentity::sample_revision; 3: the sketch's per-bin min and max and its zero bin.
+// 2: RunIdentity::sample_revision; 3: the sketch's per-bin min and max and its zero bin, and
+// the SHA-256 of the samples.csv rows the checkpoint covers.
 inline constexpr std::uint32_t kCheckpointVersion = 3;
 
 // What defines a run's result: a resumed run must match it exactly. Threads are not part
@@ -60,6 +61,7 @@ struct CheckpointHeader {
   RunIdentity identity;
   std::string config;                   // the config path the run reports (summary "config")
   std::uint64_t samples_csv_bytes = 0;  // samples.csv bytes holding the state's rows; 0: none
+  std::string samples_csv_sha256;       // of those bytes: the rows are this run's (resume checks)
 };
 
 struct Checkpoint {
