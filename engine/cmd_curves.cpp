@@ -10,6 +10,7 @@
 #include "engine/config.hpp"
 #include "engine/figures.hpp"
 #include "engine/json_util.hpp"
+#include "engine/model_guard.hpp"
 #include "engine/model_setup.hpp"
 
 namespace servolife {
@@ -30,6 +31,16 @@ void run_curves(const CurvesOptions& o) {
   const DegradationModel m = degradation_model(cfg);
   const int cls = cfg.contamination.class_code;
   const Curve c = degradation_curve(m, cls, o.model, vs);
+  guard_model(cfg, "curves " + o.model + " --vs " + vs,
+              {o.model == "erosion"    ? "erosion"
+               : o.model == "clamping" ? "clamping"
+                                       : "pilot_gain"},
+              [&] {
+                for (std::size_t i = 0; i < c.y.size(); ++i) {
+                  require_finite(c.y[i], fmt::format("{} at {} = {}", c.y_label, c.x_label,
+                                                     model_number(c.x[i])));
+                }
+              });
   if (o.json) {
     nlohmann::json j = config_json(cfg);
     j["curve"] = o.model;

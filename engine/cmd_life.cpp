@@ -2,6 +2,8 @@
 // life along the config's contamination trajectory.
 #include <cmath>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -10,6 +12,7 @@
 #include "engine/config.hpp"
 #include "engine/input_error.hpp"
 #include "engine/json_util.hpp"
+#include "engine/model_guard.hpp"
 #include "engine/model_setup.hpp"
 
 namespace servolife {
@@ -53,6 +56,39 @@ void print_table(const std::vector<ClassLevel>& levels, const ServiceLife& s,
                            s.censored ? "" : to_string(s.mode), class_name(s.failure_class));
 }
 
+// Every number of a class level and of the service life is finite (a life or a critical
+// length may be +inf by design: nothing wears, no gain loss fails; never NaN). Each quantity
+// names the config inputs it is computed from.
+void check_life_finite(const Config& c, const std::vector<ClassLevel>& levels,
+                       const ServiceLife& s) {
+  const std::vector<std::string> valve = {"valve", "demand", "criteria"};
+  const auto check = [&](double x, bool inf_ok, const std::string& what,
+                         std::vector<std::string> inputs) {
+    if (std::isnan(x) || (!inf_ok && std::isinf(x))) {
+      throw_model_input_error(
+          c, ModelError(ModelFailure::non_finite, fmt::format("{} is {}", what, model_number(x))),
+          "life", inputs);
+    }
+  };
+  for (const ClassLevel& l : levels) {
+    const std::string cls = "class " + class_name(l.class_code);
+    check(l.sticking_force, false, "the sticking force Ff1 (Eqs. 47-48) of " + cls,
+          {"clamping", "mission"});
+    check(l.critical_pressure_gain, false, "kp_crit (Eq. 49) of " + cls,
+          {"valve", "demand", "criteria", "clamping"});
+    check(l.critical_erosion_length, true, "the critical erosion length of " + cls,
+          {"pilot_gain", "valve.jet_amplifier.kp", "clamping"});
+    check(l.erosion_rate, false, "the erosion rate (Eq. 29) of " + cls, {"erosion"});
+    check(l.erosion_per_flight, false, "the erosion per flight T0*E/rho (Eq. 50) of " + cls,
+          {"erosion", "life.wear_density", "mission"});
+    check(l.life, true, "the life (Eq. 50) of " + cls,
+          {"erosion", "life.wear_density", "pilot_gain", "clamping", "life.max_friction_N"});
+  }
+  check(s.flights, false, "the service life", {"life", "erosion", "clamping", "pilot_gain"});
+  check(s.erosion_length, false, "the accumulated erosion length",
+        {"erosion", "life.wear_density", "mission", "life.trajectory"});
+}
+
 void run_life(const LifeOptions& o) {
   const Config c = load_config(o.config);
   if (c.life.trajectory.kind == TrajectoryKind::markov) {
@@ -66,6 +102,7 @@ void run_life(const LifeOptions& o) {
   std::vector<ClassLevel> levels;
   for (int code : c.life.report_classes) levels.push_back(evaluate_class_level(m, code));
   const ServiceLife s = deterministic_service_life(m, c.life.trajectory);
+  check_life_finite(c, levels, s);
   if (!o.json) {
     print_table(levels, s, c.life.trajectory);
     return;

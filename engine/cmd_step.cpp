@@ -48,12 +48,18 @@ void run_step(const StepOptions& o) {
   const Config c = load_config(o.config);
   const ValveModel model = o.model == "linear" ? ValveModel::linear : ValveModel::nonlinear;
   const auto [d, r] = nominal_step(c, o.current, model);
+  const PrintedSeries printed = decimate(r.series);
   if (o.csv) {
-    std::cout << csv_table({"t_s", "Ps_Pa"}, {&r.series.t, &r.series.Ps});
+    std::cout << csv_table({"t_s", "Ps_Pa"}, {&printed.series.t, &printed.series.Ps});
     return;
   }
   if (!o.json) {
     print_metrics(r.metrics, d, o.model);
+    if (r.horizon > c.solver.horizon) {
+      std::cout << fmt::format(
+          "  horizon             {:.4g} s (extended from horizon_s = {:.4g} s until steady)\n",
+          r.horizon, c.solver.horizon);
+    }
     return;
   }
   nlohmann::json j = config_json(c);
@@ -61,7 +67,9 @@ void run_step(const StepOptions& o) {
   j["current_A"] = d.current;
   j["demand_pressure_Pa"] = d.pressure;
   j.update(metrics_json(r.metrics));
-  j["series"] = {{"t_s", r.series.t}, {"Ps_Pa", r.series.Ps}};
+  j["horizon_s"] = r.horizon;
+  j["series_stride"] = printed.stride;
+  j["series"] = {{"t_s", printed.series.t}, {"Ps_Pa", printed.series.Ps}};
   std::cout << checked_dump(j, "step JSON") << '\n';
 }
 

@@ -11,6 +11,7 @@
 #include "engine/config.hpp"
 #include "engine/input_error.hpp"
 #include "engine/json_util.hpp"
+#include "engine/model_guard.hpp"
 #include "models/failure_criteria.hpp"
 
 namespace servolife {
@@ -86,6 +87,53 @@ void check_options(const Config& c, const ThresholdOptions& o) {
   }
 }
 
+std::string interval_text(const ViolationInterval& i) {
+  return fmt::format("[{}{:.5g}, {:.5g}{}]", i.from_range_end ? "<=" : "", i.from, i.to,
+                     i.to_range_end ? "+" : "");
+}
+
+// One line per row and violated criterion: every violation interval of the scan.
+void print_intervals(const std::vector<Row>& rows, const ThresholdOptions& o) {
+  const bool kp = o.param == "kp";
+  const char* unit = kp ? "Pa/m" : "N";
+  std::cout << "\nviolation intervals (every band of the scan; '<=' / '+': reaches the range's "
+               "end):\n";
+  for (const Row& r : rows) {
+    const auto& iv = r.values.intervals;
+    std::string line;
+    for (const auto& [name, list] :
+         {std::pair{"settling", &iv.settling}, std::pair{"overshoot", &iv.overshoot},
+          std::pair{"ss error", &iv.steady_state_error}}) {
+      if (list->empty()) continue;
+      std::string cells;
+      for (const auto& i : *list) {
+        if (!cells.empty()) cells += ' ';
+        cells += interval_text(i);
+      }
+      line += fmt::format("  {}: {}", name, cells);
+    }
+    std::cout << fmt::format("  {} = {:.5g} {}:{}\n", kp ? "Ff1" : "kp", r.at, kp ? "N" : "Pa/m",
+                             line.empty() ? "  none" : line);
+  }
+  const CriterionValues& v = rows.front().values;
+  std::cout << fmt::format(
+      "scan: {} points over [{:.5g}, {:.5g}] {} (spacing {:.4g} {}); a violation interval "
+      "narrower than the spacing between two scan points, or two edges within one spacing, "
+      "can be missed\n",
+      v.scan_points, v.scan_lo, v.scan_hi, unit, v.scan_spacing, unit);
+}
+
+nlohmann::json intervals_json(const std::vector<ViolationInterval>& list) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& i : list) {
+    a.push_back({{"from", i.from},
+                 {"to", i.to},
+                 {"from_is_range_end", i.from_range_end},
+                 {"to_is_range_end", i.to_range_end}});
+  }
+  return a;
+}
+
 void print_rows(const std::vector<Row>& rows, const ThresholdOptions& o) {
   const bool kp = o.param == "kp";
   const bool dynamic = o.model != "static";  // the static path has no settling or overshoot
@@ -113,9 +161,12 @@ void print_rows(const std::vector<Row>& rows, const ThresholdOptions& o) {
 void run_threshold(const ThresholdOptions& o) {
   const Config c = load_config(o.config);
   check_options(c, o);
-  const std::vector<Row> rows = run_rows(c, o);
+  const std::vector<Row> rows = guard_model(c, "threshold (step responses of Eq. 49)",
+                                            step_response_inputs(), [&] { return run_rows(c, o); });
+  const bool dynamic = o.model != "static";
   if (!o.json) {
     print_rows(rows, o);
+    if (dynamic) print_intervals(rows, o);
     return;
   }
   const bool kp = o.param == "kp";
@@ -130,6 +181,22 @@ void run_threshold(const ThresholdOptions& o) {
                      {"overshoot", number_or_null(r.values.overshoot)},
                      {"steady_state_error", number_or_null(r.values.steady_state_error)}};
     e["critical_value"] = number_or_null(r.values.critical);
+    if (dynamic) {
+      const auto& iv = r.values.intervals;
+      e["violation_intervals"] = {{"settling", intervals_json(iv.settling)},
+                                  {"overshoot", intervals_json(iv.overshoot)},
+                                  {"steady_state_error", intervals_json(iv.steady_state_error)}};
+      e["scan"] = {{"from", r.values.scan_lo},
+                   {"to", r.values.scan_hi},
+                   {"points", r.values.scan_points},
+                   {"spacing", r.values.scan_spacing},
+                   {"can_miss",
+                    "a violation interval narrower than the spacing that lies between two scan "
+                    "points, and two interval edges within one spacing"}};
+    } else {
+      e["violation_intervals"] = nullptr;
+      e["scan"] = nullptr;
+    }
     e["static_critical_value"] = r.static_value;
     j["results"].push_back(e);
   }

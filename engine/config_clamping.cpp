@@ -32,7 +32,9 @@ void read_geometry(const TableReader& g, ClampingParams& p) {
 }
 
 void read_materials(const TableReader& m, ClampingParams& p) {
-  const auto pos = Range::positive();
+  // Physical: diamond's hardness is ~100 GPa; beyond 1000 GPa the GPa -> Pa product and
+  // Eqs. 33-39 overflow.
+  const auto pos = Range::open_closed(0.0, 1000.0);
   p.hardness_sleeve = m.number("hardness_sleeve_GPa", "GPa", pos) * kGPa;
   p.hardness_spool = m.number("hardness_spool_GPa", "GPa", pos) * kGPa;
   p.crushing_stress = m.number("crushing_stress_GPa", "GPa", pos) * kGPa;

@@ -140,7 +140,8 @@ PilotGainModel read_curve(const TableReader& t) {
 ErosionParams read_erosion(const TableReader& t) {
   ErosionParams p{};
   p.operating_offset = t.number("deflector_offset_mm", "mm", Range::closed(-1.0, 1.0)) * kMm;
-  p.C = t.number("C", "(kg/kg)/(m/s)^b", Range::positive());
+  // C of Eq. 29: Edwards' sand on steel is 1.8e-9; up to 1 keeps C*v^b finite for b < 10.
+  p.C = t.number("C", "(kg/kg)/(m/s)^b", Range::open_closed(0.0, 1.0));
   p.velocity_exponent = t.number("b", "-", Range::open(0.0, 10.0));
   p.f_alpha = read_angle_function(t);
   p.max_rebounds =

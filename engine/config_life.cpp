@@ -105,7 +105,8 @@ LifeSettings read_life(const TableReader& t) {
     s.report_classes.push_back(static_cast<int>(c));
   }
   s.max_friction = t.number("max_friction_N", "N", Range::positive());
-  s.wear_density = t.number("wear_density", "kg/m³", Range::positive());
+  // A solid's density (steel 7800, the paper's oil 1070): 1-1e5 kg/m³ keeps Eq. 50 finite.
+  s.wear_density = t.number("wear_density", "kg/m³", Range::closed(1.0, 1e5));
   s.trajectory = read_trajectory(t.table("trajectory"));
   return s;
 }

@@ -4,49 +4,53 @@
 
 #include "engine/config.hpp"
 #include "engine/toml_reader.hpp"
+#include "models/step_metrics.hpp"
 
 namespace servolife {
 
+// Physical ranges: each bound lies orders of magnitude beyond any servo valve (the baseline's
+// value in the comment), so that every value allowed gives a response the solver can
+// integrate in bounded work and finite arithmetic (a torque coefficient of 1e308 N·m/A or a
+// supply of 1e308 Pa is no valve: it overflowed or hung the solver).
 ValveParams read_valve(const TableReader& t) {
-  const auto pos = Range::positive();
-  const auto nonneg = Range::non_negative();
+  using R = Range;
   ValveParams v{};
   const TableReader tm = t.table("torque_motor");
-  v.Kt = tm.number("Kt", "N·m/A", pos);
-  v.Km = tm.number("Km", "N·m/rad", nonneg);
-  v.Ka = tm.number("Ka", "N·m/rad", pos);
-  v.Ja = tm.number("Ja", "kg·m²", pos);
-  v.Ba = tm.number("Ba", "N·m·s/rad", nonneg);
-  v.r = tm.number("r", "m", pos);
+  v.Kt = tm.number("Kt", "N·m/A", R::open_closed(0.0, 1e3));    // 2.122
+  v.Km = tm.number("Km", "N·m/rad", R::closed(0.0, 1e6));       // 15
+  v.Ka = tm.number("Ka", "N·m/rad", R::open_closed(0.0, 1e6));  // 40
+  v.Ja = tm.number("Ja", "kg·m²", R::closed(1e-12, 1.0));       // 4e-7
+  v.Ba = tm.number("Ba", "N·m·s/rad", R::closed(0.0, 1e3));     // 2.5e-3
+  v.r = tm.number("r", "m", R::open_closed(0.0, 1.0));          // 0.012
 
   const TableReader amp = t.table("jet_amplifier");
-  v.kp = amp.number("kp", "Pa/m", pos);
+  v.kp = amp.number("kp", "Pa/m", R::open_closed(0.0, 1e14));  // 6e10
 
   const TableReader sp = t.table("spool");
-  v.Av = sp.number("Av", "m²", pos);
-  v.Af = sp.number("Af", "m²", pos);
-  v.mv = sp.number("mv", "kg", pos);
-  v.Bv = sp.number("Bv", "N·s/m", nonneg);
-  v.Kh = sp.number("Kh", "N/m", nonneg);
-  v.Ff1 = sp.number("Ff1", "N", nonneg);
-  v.Ff2 = sp.number("Ff2", "N", nonneg);
-  v.stroke = sp.number("stroke", "m", pos);
+  v.Av = sp.number("Av", "m²", R::open_closed(0.0, 1.0));         // 4.5e-5
+  v.Af = sp.number("Af", "m²", R::open_closed(0.0, 1.0));         // 6.99e-6
+  v.mv = sp.number("mv", "kg", R::closed(1e-6, 1e3));             // 0.012
+  v.Bv = sp.number("Bv", "N·s/m", R::closed(0.0, 1e7));           // 60
+  v.Kh = sp.number("Kh", "N/m", R::closed(0.0, 1e10));            // 2e5
+  v.Ff1 = sp.number("Ff1", "N", R::closed(0.0, 1e7));             // 0
+  v.Ff2 = sp.number("Ff2", "N", R::closed(0.0, 1e7));             // 1
+  v.stroke = sp.number("stroke", "m", R::open_closed(0.0, 1.0));  // 2e-4
   const std::string friction = sp.text_or("friction_model", "constant", {"constant", "coulomb"});
   v.friction = friction == "coulomb" ? FrictionModel::coulomb : FrictionModel::constant;
 
   const TableReader fl = t.table("flow");
-  v.Cv = fl.number("Cv", "-", Range::open_closed(0.0, 1.0));
-  v.W = fl.number("W", "m", pos);
-  v.x0 = fl.number("x0", "m", nonneg);
-  v.Vt = fl.number("Vt", "m³", pos);
-  v.E = fl.number("E", "Pa", pos);
-  v.rho = fl.number("rho", "kg/m³", pos);
-  v.Ph = fl.number("Ph", "Pa", pos);
-  v.Pr = fl.number("Pr", "Pa", nonneg);
+  v.Cv = fl.number("Cv", "-", R::open_closed(0.0, 1.0));   // 0.62
+  v.W = fl.number("W", "m", R::open_closed(0.0, 1.0));     // 3e-3
+  v.x0 = fl.number("x0", "m", R::closed(0.0, 1.0));        // 5e-6
+  v.Vt = fl.number("Vt", "m³", R::closed(1e-12, 1.0));     // 5e-5
+  v.E = fl.number("E", "Pa", R::closed(1e5, 1e12));        // 1e9
+  v.rho = fl.number("rho", "kg/m³", R::closed(1.0, 1e5));  // 1070
+  v.Ph = fl.number("Ph", "Pa", R::open_closed(0.0, 1e9));  // 21e6
+  v.Pr = fl.number("Pr", "Pa", R::closed(0.0, 1e9));       // 0.5e6
 
   const TableReader lin = t.table("linear");
-  v.kq = lin.number("kq", "m²/s", pos);
-  v.kc = lin.number("kc", "m³/(s·Pa)", nonneg);
+  v.kq = lin.number("kq", "m²/s", R::open_closed(0.0, 1e3));   // 0.2606
+  v.kc = lin.number("kc", "m³/(s·Pa)", R::closed(0.0, 1e-3));  // 1.1e-13
   const std::string sign = lin.text_or("kc_sign", "physical", {"physical", "printed"});
   v.kc_sign = sign == "printed" ? KcSign::printed : KcSign::physical;
   return v;
@@ -55,7 +59,7 @@ ValveParams read_valve(const TableReader& t) {
 Demand read_demand(const TableReader& t) {
   Demand d{};
   d.current = t.number("current_mA", "mA", Range::open_closed(0.0, 1000.0)) * 1e-3;
-  d.pressure = t.number("pressure_MPa", "MPa", Range::positive()) * 1e6;
+  d.pressure = t.number("pressure_MPa", "MPa", Range::open_closed(0.0, 1e3)) * 1e6;
   return d;
 }
 
@@ -68,15 +72,26 @@ FailureCriteria read_criteria(const TableReader& t) {
   return c;
 }
 
+// Tolerances the Dormand-Prince 5(4) integrator can meet in double precision on the scaled
+// state (components of order 1); a horizon and an output step that keep a series within
+// kMaxSeriesSamples (models/step_metrics.hpp). The step response is extended up to
+// 64 x horizon_s until steady (models/failure_criteria.hpp).
 SolverSettings read_solver(const TableReader& t) {
   SolverSettings s{};
-  s.abs_tol = t.number_or("abs_tol", 1e-10, "-", Range::open(0.0, 1.0));
-  s.rel_tol = t.number_or("rel_tol", 1e-8, "-", Range::open(0.0, 1.0));
-  s.horizon = t.number("horizon_s", "s", Range::positive());
-  s.output_step = t.number("output_step_s", "s", Range::positive());
+  s.abs_tol = t.number_or("abs_tol", 1e-10, "-", Range::closed(1e-14, 1e-2));
+  s.rel_tol = t.number_or("rel_tol", 1e-8, "-", Range::closed(1e-13, 1e-2));
+  s.horizon = t.number("horizon_s", "s", Range::open_closed(0.0, 100.0));
+  s.output_step = t.number("output_step_s", "s", Range::closed(1e-9, 1.0));
   if (s.output_step > s.horizon) {
     t.fail("output_step_s", fmt::format("output step {} s must not exceed horizon_s = {} s",
                                         s.output_step, s.horizon));
+  }
+  constexpr double kMaxSteps = static_cast<double>(kMaxSeriesSamples - 1);
+  if (s.horizon / s.output_step > kMaxSteps) {
+    t.fail("output_step_s",
+           fmt::format("horizon_s / output_step_s = {} s / {} s = {:.4g} output steps; allowed: at "
+                       "most {} (2^20) output steps per horizon",
+                       s.horizon, s.output_step, s.horizon / s.output_step, kMaxSteps));
   }
   return s;
 }

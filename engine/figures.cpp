@@ -8,13 +8,35 @@
 #include "distributions/cleanliness.hpp"
 #include "engine/input_error.hpp"
 #include "engine/json_util.hpp"
+#include "engine/model_guard.hpp"
 #include "engine/units.hpp"
 
 namespace servolife {
 
+PrintedSeries decimate(const PressureSeries& s, std::size_t max_points) {
+  const std::size_t n = s.t.size();
+  PrintedSeries out;
+  if (n <= max_points || max_points < 2) {
+    out.series = s;
+    return out;
+  }
+  out.stride = (n - 1 + (max_points - 2)) / (max_points - 1);  // ceil((n - 1)/(max - 1))
+  for (std::size_t i = 0; i < n; i += out.stride) {
+    out.series.t.push_back(s.t[i]);
+    out.series.Ps.push_back(s.Ps[i]);
+  }
+  if ((n - 1) % out.stride != 0) {
+    out.series.t.push_back(s.t.back());
+    out.series.Ps.push_back(s.Ps.back());
+  }
+  return out;
+}
+
 NominalStep nominal_step(const Config& c, const std::optional<double>& current, ValveModel model) {
   const Demand d = demand_at(c.demand, current);
-  return {d, step_response(c.valve, d, c.criteria, c.solver, model)};
+  return guard_model(c, "step response", step_response_inputs(), [&] {
+    return NominalStep{d, step_response(c.valve, d, c.criteria, c.solver, model)};
+  });
 }
 
 namespace {

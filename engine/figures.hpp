@@ -17,6 +17,16 @@ struct NominalStep {
   Demand demand;
   StepResponse response;
 };
+// At most `max_points` samples of a series for printing (step --json/--csv, the report's
+// chart): every stride-th sample from t = 0, and the last one. The metrics are always those
+// of the full series.
+inline constexpr std::size_t kMaxPrintedSamples = 20001;
+struct PrintedSeries {
+  PressureSeries series;
+  std::size_t stride = 1;  // 1: every sample
+};
+PrintedSeries decimate(const PressureSeries& s, std::size_t max_points = kMaxPrintedSamples);
+
 NominalStep nominal_step(const Config& c, const std::optional<double>& current,
                          ValveModel model = ValveModel::nonlinear);
 

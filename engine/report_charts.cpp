@@ -469,10 +469,11 @@ ReportFigure step_figure(const Config& cfg) {
   ReportFigure f{"step", "Nominal step response", "", ""};
   const NominalStep st = nominal_step(cfg, std::nullopt);
   const auto& r = st.response;
+  const PressureSeries shown = decimate(r.series, 2001).series;
   std::vector<double> t, p;
-  for (std::size_t i = 0; i < r.series.t.size(); ++i) {
-    t.push_back(r.series.t[i] * 1e3);
-    p.push_back(r.series.Ps[i] * 1e-6);
+  for (std::size_t i = 0; i < shown.t.size(); ++i) {
+    t.push_back(shown.t[i] * 1e3);
+    p.push_back(shown.Ps[i] * 1e-6);
   }
   svg::Chart c(f.title, {"time t [ms]"}, svg::Axis("output pressure Ps [MPa]").from_zero());
   const double band = cfg.criteria.settling_band * r.metrics.final_pressure * 1e-6;

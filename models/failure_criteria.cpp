@@ -5,9 +5,11 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <string>
 
 #include <boost/math/tools/toms748_solve.hpp>
 
+#include "models/model_error.hpp"
 #include "models/valve_linear.hpp"
 #include "models/valve_nonlinear.hpp"
 
@@ -52,7 +54,14 @@ class Evaluator {
     param_ref(w, param_) = p;
     StepMetrics m;
     if (model_ == ValveModel::nonlinear) {
-      m = response(w).metrics;
+      try {
+        m = response(w).metrics;
+      } catch (const ModelError& e) {
+        throw ModelError(e.kind(), std::string(e.what()) + " (at " +
+                                       (param_ == DegradationParameter::kp ? "kp = " : "Ff1 = ") +
+                                       model_number(p) +
+                                       (param_ == DegradationParameter::kp ? " Pa/m)" : " N)"));
+      }
     } else {
       // LTI from rest: Ps(t) = Ps_inf * s(t) with s independent of kp and Ff (they enter
       // only the forcing), so settling time and overshoot are those of the shape.
@@ -67,8 +76,8 @@ class Evaluator {
   double violation(Criterion c, double p, double ts0) {
     const StepMetrics& m = metrics(p);
     switch (c) {
-      case Criterion::settling:  // an unsettled response counts as settling at the horizon
-        return std::min(m.settling_time, solver_.horizon) - criteria_.settling_multiple * ts0;
+      case Criterion::settling:  // finite: step_response runs until steady
+        return m.settling_time - criteria_.settling_multiple * ts0;
       case Criterion::overshoot:
         return m.overshoot - criteria_.overshoot_max;
       case Criterion::steady_state_error:
@@ -91,29 +100,58 @@ class Evaluator {
   std::map<double, StepMetrics> cache_;
 };
 
-// First violation of one criterion along the scan grid, refined by toms748.
-std::optional<double> first_violation(Evaluator& e, Criterion c, const std::vector<double>& grid,
-                                      double ts0, double rel_tol) {
+// Every violation interval of one criterion on the ascending scan grid: each sign change of
+// g between neighbours is refined by toms748 (solve_bracket).
+std::vector<ViolationInterval> violation_intervals(Evaluator& e, Criterion c,
+                                                   const std::vector<double>& grid, double ts0,
+                                                   double rel_tol) {
   auto g = [&](double p) { return e.violation(c, p, ts0); };
+  std::vector<ViolationInterval> out;
+  std::optional<ViolationInterval> open;
   double g_prev = g(grid[0]);
-  if (g_prev > 0.0) return grid[0];  // violated at the healthy end
+  if (g_prev > 0.0) open = ViolationInterval{grid[0], grid[0], true, false};
   for (std::size_t k = 1; k < grid.size(); ++k) {
     const double g_k = g(grid[k]);
-    if (g_k > 0.0) return solve_bracket(g, grid[k - 1], g_prev, grid[k], g_k, rel_tol);
+    if ((g_prev > 0.0) != (g_k > 0.0)) {
+      const bool entering = g_k > 0.0;
+      const double edge = entering ? solve_bracket(g, grid[k - 1], g_prev, grid[k], g_k, rel_tol)
+                                   : solve_bracket(g, grid[k], g_k, grid[k - 1], g_prev, rel_tol);
+      if (entering) {
+        open = ViolationInterval{edge, edge, false, false};
+      } else {
+        open->to = edge;
+        out.push_back(*open);
+        open.reset();
+      }
+    }
     g_prev = g_k;
   }
-  return std::nullopt;
+  if (open) {
+    open->to = grid.back();
+    open->to_range_end = true;
+    out.push_back(*open);
+  }
+  return out;
 }
 
-}  // namespace
+// Samples of a series over `horizon` fit in kMaxSeriesSamples.
+bool series_fits(double horizon, double output_step) {
+  return std::floor(horizon / output_step + 1e-9) + 1.0 <= static_cast<double>(kMaxSeriesSamples);
+}
 
-StepResponse step_response(const ValveParams& v, const Demand& demand,
+// One response over s.horizon; `state_steady`: the armature and the spool (nonlinear model)
+// are steady too (steady_component), so a response whose pressure has not started is not.
+StepResponse simulate_once(const ValveParams& v, const Demand& demand,
                            const FailureCriteria& criteria, const SolverSettings& s,
-                           ValveModel model) {
+                           ValveModel model, bool& state_steady) {
   StepResponse r;
+  r.horizon = s.horizon;
+  state_steady = true;
   std::optional<double> final_value;
   if (model == ValveModel::nonlinear) {
     ValveTrajectory tr = simulate_nonlinear(v, demand.current, s);
+    state_steady = steady_component(tr.t, tr.theta, criteria.settling_band) &&
+                   steady_component(tr.t, tr.xv, criteria.settling_band);
     r.series.t = std::move(tr.t);
     r.series.Ps = std::move(tr.Ps);
   } else {
@@ -122,9 +160,54 @@ StepResponse step_response(const ValveParams& v, const Demand& demand,
       final_value = linear_steady_pressure(v, demand.current);
     }
   }
+  for (std::size_t i = 0; i < r.series.Ps.size(); ++i) {
+    if (!std::isfinite(r.series.Ps[i])) {
+      throw ModelError(ModelFailure::non_finite,
+                       "the output pressure is " + model_number(r.series.Ps[i]) +
+                           " at t = " + model_number(r.series.t[i]) + " s");
+    }
+  }
   r.metrics =
       step_metrics(r.series.t, r.series.Ps, demand.pressure, criteria.settling_band, final_value);
+  const StepMetrics& m = r.metrics;
+  if (!std::isfinite(m.final_pressure) || !std::isfinite(m.overshoot) ||
+      !std::isfinite(m.steady_state_error) || !std::isfinite(m.band_half_width)) {
+    throw ModelError(ModelFailure::non_finite, "the step metrics are not finite (final pressure " +
+                                                   model_number(m.final_pressure) +
+                                                   " Pa, overshoot " + model_number(m.overshoot) +
+                                                   ")");
+  }
   return r;
+}
+
+}  // namespace
+
+StepResponse step_response(const ValveParams& v, const Demand& demand,
+                           const FailureCriteria& criteria, const SolverSettings& s,
+                           ValveModel model) {
+  SolverSettings run = s;
+  for (int k = 0;; ++k) {
+    bool state_steady = true;
+    StepResponse r = simulate_once(v, demand, criteria, run, model, state_steady);
+    const Steadiness st = steadiness(r.series.t, r.series.Ps, r.metrics, criteria.settling_band);
+    if (st.steady && state_steady) return r;
+    if (k < kMaxHorizonDoublings && series_fits(2.0 * run.horizon, run.output_step)) {
+      run.horizon *= 2.0;
+      continue;
+    }
+    const std::string why =
+        !state_steady ? "the armature or the spool is still moving"
+        : std::isfinite(r.metrics.settling_time)
+            ? "its steady value still moved by " + model_number(st.drift) + " Pa from " +
+                  model_number(0.5 * run.horizon) + " s to " + model_number(run.horizon) +
+                  " s (allowed " + model_number(st.allowed) + " Pa, " +
+                  model_number(100.0 * kSteadyDrift) + " % of the settling band)"
+            : "it ends outside its settling band";
+    throw ModelError(ModelFailure::horizon,
+                     "the step response is not steady after " + model_number(run.horizon) + " s (" +
+                         std::to_string(1 << k) + " x the configured " + model_number(s.horizon) +
+                         " s, the longest allowed): " + why);
+  }
 }
 
 CriterionValues critical_values(const ValveParams& v, const Demand& demand,
@@ -132,14 +215,14 @@ CriterionValues critical_values(const ValveParams& v, const Demand& demand,
                                 DegradationParameter param, const CriticalSearch& search) {
   assert(search.scan_points >= 1);
   const bool falling = param == DegradationParameter::kp;
-  const double healthy = falling ? search.hi.value_or(v.kp) : search.lo.value_or(v.Ff1);
   const double drive = v.Av * v.kp * steady_deflection(v, demand.current);
-  const double degraded =
-      falling ? search.lo.value_or(0.01 * v.kp) : search.hi.value_or(std::max(drive, v.Ff1));
-  std::vector<double> grid(static_cast<std::size_t>(search.scan_points) + 1);
+  const double lo = falling ? search.lo.value_or(0.01 * v.kp) : search.lo.value_or(v.Ff1);
+  const double hi = falling ? search.hi.value_or(v.kp) : search.hi.value_or(std::max(drive, v.Ff1));
+  const int cells = hi > lo ? search.scan_points : 0;
+  std::vector<double> grid(static_cast<std::size_t>(cells) + 1);
   for (std::size_t k = 0; k < grid.size(); ++k) {
-    grid[k] = healthy + (degraded - healthy) * static_cast<double>(k) /
-                            static_cast<double>(search.scan_points);
+    grid[k] =
+        cells == 0 ? lo : lo + (hi - lo) * static_cast<double>(k) / static_cast<double>(cells);
   }
   Evaluator e(v, demand, criteria, s, param, search.model);
   const double ts0 =
@@ -147,10 +230,21 @@ CriterionValues critical_values(const ValveParams& v, const Demand& demand,
           ? *search.reference_settling_time
           : step_response(v, demand, criteria, s, search.model).metrics.settling_time;
   CriterionValues out;
-  out.settling = first_violation(e, Criterion::settling, grid, ts0, search.rel_tol);
-  out.overshoot = first_violation(e, Criterion::overshoot, grid, ts0, search.rel_tol);
-  out.steady_state_error =
-      first_violation(e, Criterion::steady_state_error, grid, ts0, search.rel_tol);
+  out.scan_lo = lo;
+  out.scan_hi = hi;
+  out.scan_points = static_cast<int>(grid.size());
+  out.scan_spacing = cells == 0 ? 0.0 : (hi - lo) / cells;
+  const auto solve = [&](Criterion c, std::vector<ViolationInterval>& intervals,
+                         std::optional<double>& value) {
+    intervals = violation_intervals(e, c, grid, ts0, search.rel_tol);
+    for (const ViolationInterval& i : intervals) {
+      const double edge = falling ? i.to : i.from;  // the edge nearest the healthy end
+      value = value ? (falling ? std::max(*value, edge) : std::min(*value, edge)) : edge;
+    }
+  };
+  solve(Criterion::settling, out.intervals.settling, out.settling);
+  solve(Criterion::overshoot, out.intervals.overshoot, out.overshoot);
+  solve(Criterion::steady_state_error, out.intervals.steady_state_error, out.steady_state_error);
   for (const auto& c : {out.settling, out.overshoot, out.steady_state_error}) {
     if (!c) continue;
     if (!out.critical) out.critical = *c;

@@ -3,6 +3,7 @@
 // critical values of the degradation parameters: the pilot pressure gain kp (falls with
 // erosion) and the clamping friction Ff1 (rises with contamination).
 #include <optional>
+#include <vector>
 
 #include "models/step_metrics.hpp"
 #include "models/valve_params.hpp"
@@ -17,22 +18,47 @@ enum class Criterion { settling, overshoot, steady_state_error };
 struct StepResponse {
   PressureSeries series;
   StepMetrics metrics;
+  double horizon = 0.0;  // simulated horizon [s]: SolverSettings::horizon, or longer (below)
 };
 
-// Step response of `model` to demand.current, with metrics against demand.pressure.
-// Final value: nonlinear model, mean of the last 5 % of the horizon (the simulation's own
-// steady value); linear model, the analytic steady state u/k1.
+// Horizon extension (spec section 2: the steady value of a long enough horizon): a response
+// that is not steady to its settling band (steadiness(), models/step_metrics.hpp) at the
+// configured horizon is simulated again over twice the horizon, up to kMaxHorizonDoublings
+// times (64 x the configured horizon) and kMaxSeriesSamples samples; past that it throws
+// ModelError(horizon): an unsettled response is never judged.
+inline constexpr int kMaxHorizonDoublings = 6;
+
+// Step response of `model` to demand.current, with metrics against demand.pressure, run until
+// steady (above). Final value: nonlinear model, mean of the last 5 % of the horizon (the
+// simulation's own steady value); linear model, the analytic steady state u/k1.
+// Throws ModelError (horizon, solver_steps, series_length, non_finite).
 StepResponse step_response(const ValveParams& v, const Demand& demand,
                            const FailureCriteria& criteria, const SolverSettings& s,
                            ValveModel model);
 
+// An interval [from, to] (from <= to, in parameter units) of the searched range in which one
+// criterion of Eq. 49 is violated. `from_range_end` / `to_range_end`: the interval reaches
+// that end of the searched range (it may continue beyond).
+struct ViolationInterval {
+  double from, to;
+  bool from_range_end = false, to_range_end = false;
+};
+
 // Critical value of each criterion of Eq. 49 and the combined one; empty = never violated
-// in the searched (physical) range.
+// in the searched (physical) range. The critical value of a criterion is the edge of its
+// violation interval nearest the healthy end (largest kp, smallest Ff1); every interval is
+// kept in `intervals`.
 struct CriterionValues {
   std::optional<double> settling;            // ts = alpha_s * ts0
   std::optional<double> overshoot;           // overshoot = beta_sigma
   std::optional<double> steady_state_error;  // (Pd - Ps_inf)/Pd = gamma_E
   std::optional<double> critical;            // max (falling kp) / min (rising Ff1) of the above
+  struct Intervals {
+    std::vector<ViolationInterval> settling, overshoot, steady_state_error;
+  } intervals;
+  // The scan: range [lo, hi] and its uniform spacing.
+  double scan_lo = 0.0, scan_hi = 0.0, scan_spacing = 0.0;
+  int scan_points = 0;
 };
 
 struct CriticalSearch {
@@ -40,33 +66,30 @@ struct CriticalSearch {
   // Searched range of the parameter. Defaults: kp in [0.01, 1] x the valve's kp;
   // Ff1 from the valve's Ff1 up to the whole steady drive force Av*kp*xf.
   std::optional<double> lo, hi;
-  int scan_points = 16;   // coarse bracket search, healthy -> degraded
-  double rel_tol = 1e-7;  // on the critical value (toms748 termination)
+  // Scan cells over the range (scan_points + 1 evaluations, uniform): 400 cells put 0.25 %
+  // of the range (1.5e8 Pa/m of the baseline's kp range) between neighbours.
+  int scan_points = 400;
+  double rel_tol = 1e-7;  // on each interval edge (toms748 termination)
   // ts0 of the settling criterion; default: the settling time of the valve as given.
   std::optional<double> reference_settling_time;
 };
 
-// Eq. 49 for one degradation parameter, starting from its value in `v` (healthy end) and
-// degrading it over the range. For each criterion the first violation is bracketed by a
-// coarse scan and refined with boost::math::tools::toms748_solve. A criterion violated at the
-// healthy end reports the healthy value.
-// Robustness: the steady-state error of the nonlinear model is continuous and monotone in kp
-// and Ff1 (Ps_inf = Ph while the spool stays open at Ph, then linear in kp and Ff1 with a kink
-// at the saturation threshold), so its root is well posed. Settling time is continuous except
-// where an excursion leaves or enters the band (a jump), and it peaks near the saturation
-// threshold (slow sqrt approach to Ph; 1.83*ts0 on the baseline). toms748 keeps a sign-change
-// bracket, so on a jump it converges onto the jump. Crossing times are interpolated between
-// samples and an unsettled response counts as settling at the horizon, so the criterion
-// functions stay finite. A violation window narrower than the scan spacing can be missed.
+// Eq. 49 for one degradation parameter over its range (healthy value in `v` at one end). Every
+// violation interval of each criterion is found: the criterion g(p) (> 0 when violated) is
+// evaluated on a uniform scan of the range, and each sign change between neighbours is
+// refined with boost::math::tools::toms748_solve. The critical value of a criterion is the
+// edge nearest the healthy end; the combined one is the max (falling kp) / min (rising Ff1).
+// The settling criterion is not monotone: ts/ts0 peaks near the gain at which the healthy
+// valve starts to saturate at Ph (slow approach to Ph), so a band can lie inside a range
+// whose ends both satisfy it. Settling time also jumps where an excursion leaves or enters
+// the band; toms748 keeps a sign-change bracket and converges onto the jump, which is then
+// the interval's edge. What the scan can miss: a violation interval narrower than the scan
+// spacing that falls between two scan points, and two edges within one cell (the cell's ends
+// agree). Throws ModelError as step_response, naming the parameter value.
 CriterionValues critical_values(const ValveParams& v, const Demand& demand,
                                 const FailureCriteria& criteria, const SolverSettings& s,
                                 DegradationParameter param, const CriticalSearch& search = {});
 
-// Static path (spool force balance of the nonlinear model at rest, exact at steady state for
-// FrictionModel::constant; see nonlinear_steady_state): the steady-state-error criterion
-// Ps_inf = (1 - gamma_E)*Pd with the spool resting on the supply edge (xv = x0):
-//   kp_crit = (Af*((1 - gamma_E)*Pd - Pr) + Ff1 + Ff2 + Kh*x0)/(Av*xf),  xf = r*Kt*ic/(Ka - Km).
-// Uses v.Ff1. May exceed v.kp (the valve has already failed).
 double critical_pressure_gain_static(const ValveParams& v, const Demand& demand,
                                      const FailureCriteria& criteria);
 // The same balance solved for the clamping friction at v.kp:

@@ -24,7 +24,7 @@ double balancing_time(const LinearCoefficients& k) {
 }
 
 std::vector<double> output_times(const SolverSettings& s) {
-  const auto n = static_cast<std::size_t>(std::floor(s.horizon / s.output_step + 1e-9)) + 1;
+  const std::size_t n = series_samples(s.horizon, s.output_step);
   std::vector<double> t(n);
   for (std::size_t i = 0; i < n; ++i) t[i] = static_cast<double>(i) * s.output_step;
   return t;

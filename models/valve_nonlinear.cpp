@@ -10,6 +10,8 @@
 #include <boost/math/tools/toms748_solve.hpp>
 #include <boost/numeric/odeint.hpp>
 
+#include "models/model_error.hpp"
+
 namespace servolife {
 
 namespace {
@@ -198,6 +200,22 @@ struct Sampler {
   }
 };
 
+bool all_finite(const State& y) {
+  return std::all_of(y.begin(), y.end(), [](double x) { return std::isfinite(x); });
+}
+
+// One step of the dense-output stepper; Odeint's own failure (no step size meets the
+// tolerances) is a ModelError like the step limit.
+std::pair<double, double> do_step(Dense& stepper, const Rhs& rhs) {
+  try {
+    return stepper.do_step(std::cref(rhs));
+  } catch (const odeint::odeint_error& e) {
+    throw ModelError(ModelFailure::solver_steps,
+                     std::string("the integrator cannot meet the tolerances (") + e.what() +
+                         ") at t = " + model_number(stepper.current_time()) + " s");
+  }
+}
+
 }  // namespace
 
 double orifice_flow(const ValveParams& v, double xv, double Ps, double laminar_fraction) {
@@ -239,7 +257,7 @@ ValveTrajectory simulate_nonlinear(const ValveParams& v, double ic, const Solver
                                    const NonlinearOptions& opt) {
   assert(v.Ka > v.Km && v.Ph > v.Pr && s.horizon > 0.0 && s.output_step > 0.0);
   ValveTrajectory out;
-  const auto n = static_cast<std::size_t>(std::floor(s.horizon / s.output_step + 1e-9)) + 1;
+  const std::size_t n = series_samples(s.horizon, s.output_step);
   out.t.reserve(n);
   out.theta.reserve(n);
   out.xv.reserve(n);
@@ -256,8 +274,19 @@ ValveTrajectory simulate_nonlinear(const ValveParams& v, double ic, const Solver
   constexpr int kMaxEvents = 100000;
   auto g0 = guards(rhs, stepper.current_state());
   while (sampler.next < n) {
-    const auto [t0, t1] = stepper.do_step(std::cref(rhs));
+    if (out.steps >= opt.max_steps) {
+      throw ModelError(ModelFailure::solver_steps,
+                       "the integrator took " + std::to_string(out.steps) +
+                           " steps and reached only t = " + model_number(stepper.current_time()) +
+                           " s of " + model_number(s.horizon) + " s (abs_tol " +
+                           model_number(s.abs_tol) + ", rel_tol " + model_number(s.rel_tol) + ")");
+    }
+    const auto [t0, t1] = do_step(stepper, rhs);
     ++out.steps;
+    if (!all_finite(stepper.current_state())) {
+      throw ModelError(ModelFailure::non_finite,
+                       "the valve state is not finite at t = " + model_number(t1) + " s");
+    }
     const auto g1 = guards(rhs, stepper.current_state());
     int hit = -1;
     double t_event = t1;

@@ -17,6 +17,9 @@ struct NonlinearOptions {
   double laminar_fraction = 1e-4;
   // Initial brake pressure Ps(0) [Pa] (the paper starts from x = 0).
   double initial_pressure = 0.0;
+  // Accepted integrator steps allowed per response: beyond, the tolerances cannot be met
+  // (ModelError solver_steps) instead of a hang. The baseline needs a few hundred.
+  int max_steps = 1'000'000;
 };
 
 // A simulated step response, sampled every SolverSettings::output_step from t = 0.
@@ -31,7 +34,9 @@ struct ValveTrajectory {
 
 // Step response to a current step ic [A] at t = 0 from rest, integrated with Boost.Odeint
 // Dormand-Prince 5(4) with dense output on a scaled state; stroke stops (and Coulomb
-// stick/slip) are located as events on the dense output.
+// stick/slip) are located as events on the dense output. Throws ModelError: solver_steps
+// past opt.max_steps accepted steps (or when Odeint cannot adjust its step), series_length
+// past kMaxSeriesSamples samples, non_finite when the state overflows.
 ValveTrajectory simulate_nonlinear(const ValveParams& v, double ic, const SolverSettings& s,
                                    const NonlinearOptions& opt = {});
 

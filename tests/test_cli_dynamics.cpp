@@ -63,8 +63,11 @@ TEST_CASE("threshold --json: Table 3 through the CLI", "[cli]") {
   for (std::size_t i = 0; i < 3; ++i) {
     const json& e = j["results"][i];
     CHECK(e.contains("friction_N"));
-    CHECK(e["criteria"]["settling"].is_null());  // never violated
+    // Settling is violated only in a narrow band near 1e9 Pa/m (a long-failed valve filling
+    // slowly to Pr), far below the steady-state error's edge; overshoot never.
+    CHECK(e["criteria"]["settling"].get<double>() < 0.25 * table3[i]);
     CHECK(e["criteria"]["overshoot"].is_null());
+    CHECK(e["critical_value"] == e["criteria"]["steady_state_error"]);
     CHECK(e["criteria"]["steady_state_error"].is_number());
     CHECK(e["critical_value"].get<double>() == Approx(table3[i]).epsilon(0.02));
   }

@@ -51,7 +51,7 @@ TEST_CASE("Ka <= Km is rejected with the key", "[config]") {
 
 TEST_CASE("non-positive mass and wrong type are rejected", "[config]") {
   CHECK_THAT(error_of(replace(baseline_text(), "mv = 0.012", "mv = -1.0")),
-             Catch::Contains("valve.spool.mv") && Catch::Contains("allowed: > 0"));
+             Catch::Contains("valve.spool.mv") && Catch::Contains("allowed: [1e-06, 1000]"));
   CHECK_THAT(error_of(replace(baseline_text(), "mv = 0.012", "mv = \"heavy\"")),
              Catch::Contains("expected a number"));
   CHECK_THAT(error_of("[valve\n"), Catch::Contains("TOML syntax error"));

@@ -91,7 +91,7 @@ TEST_CASE("config-keys reports the readers' units, ranges and defaults", "[docs]
   const json& ka = key(j, "valve.torque_motor.Ka");  // config_valve.cpp
   CHECK(ka["type"] == "number");
   CHECK(ka["unit"] == "N·m/rad");
-  CHECK(ka["allowed"] == "> 0");
+  CHECK(ka["allowed"] == "(0, 1000000]");
   CHECK(ka["required"] == true);
   CHECK(ka["default"].is_null());
   CHECK(key(j, "clamping.geometry.clearance_um")["unit"] == "µm");
@@ -137,7 +137,7 @@ TEST_CASE("config-keys of one config lists only what its readers ask for", "[doc
   CHECK_FALSE(has_key(j, "monte_carlo.samples"));   // no [monte_carlo] table
   const Result md = run("config-keys " + servolife::test::kBaseline);
   REQUIRE(md.exit_code == 0);
-  CHECK_THAT(md.out, Catch::Contains("| `Ka` | number | N·m/rad | > 0 | required |\n"));
+  CHECK_THAT(md.out, Catch::Contains("| `Ka` | number | N·m/rad | (0, 1000000] | required |\n"));
   CHECK_THAT(md.out, Catch::Contains("### `[[mission.phase]]`"));
 }
 

@@ -8,6 +8,7 @@
 
 #include "engine/config.hpp"
 #include "models/failure_criteria.hpp"
+#include "models/model_error.hpp"
 #include "models/valve_linear.hpp"
 #include "models/valve_nonlinear.hpp"
 
@@ -83,7 +84,7 @@ TEST_CASE("Table 3: kp_crit(Ff1) within 2 %, nonlinear and static paths agree", 
   }
 }
 
-TEST_CASE("Eq. 49 on kp: steady-state error binds, settling and overshoot never", "[criteria]") {
+TEST_CASE("Eq. 49 on kp: steady-state error binds, overshoot never", "[criteria]") {
   const Config c = load_config(kBaseline);
   const double ts0 = step_response(c.valve, c.demand, c.criteria, c.solver, ValveModel::nonlinear)
                          .metrics.settling_time;
@@ -93,10 +94,15 @@ TEST_CASE("Eq. 49 on kp: steady-state error binds, settling and overshoot never"
   search.reference_settling_time = ts0;
   const CriterionValues cv =
       critical_values(v, c.demand, c.criteria, c.solver, DegradationParameter::kp, search);
-  // Settling peaks at ~1.83 ts0 just below the saturation threshold (< alpha_s = 2); the
-  // response never overshoots by 25 %.
-  CHECK_FALSE(cv.settling.has_value());
+  // Settling peaks at ~1.94 ts0 just below the saturation threshold (< alpha_s = 2); it is
+  // violated only in one narrow band near 4e9 Pa/m (a long-failed valve that fills slowly to
+  // Pr), inside the steady-state error's interval. The response never overshoots by 25 %.
+  REQUIRE(cv.intervals.settling.size() == 1);
+  CHECK(cv.intervals.settling[0].to < 5e9);
+  CHECK(cv.intervals.settling[0].to - cv.intervals.settling[0].from < 1e9);
   CHECK_FALSE(cv.overshoot.has_value());
+  REQUIRE(cv.intervals.steady_state_error.size() == 1);
+  CHECK(cv.intervals.steady_state_error[0].from_range_end);
   REQUIRE(cv.steady_state_error.has_value());
   REQUIRE(cv.critical.has_value());
   CHECK(*cv.critical == *cv.steady_state_error);
@@ -151,4 +157,39 @@ TEST_CASE("linear path: only the steady-state error moves with kp", "[criteria]"
   const double rest = -k.d * c.valve.Ff() + k.c * c.valve.Pr + k.g * c.valve.Ph;
   const double kp = (k.k1 * 0.8 * c.demand.pressure - rest) / (k.b * c.demand.current) * c.valve.kp;
   CHECK(*cv.critical == Approx(kp).epsilon(1e-6));
+}
+
+TEST_CASE("steadiness: a response still creeping at the horizon is not steady", "[metrics]") {
+  // First order y = 1 - exp(-t/tau), 2 % band (half-width 0.02 of the final value).
+  // tau = 5 ms over 0.15 s: steady value and its value at 75 ms agree to ~1e-7.
+  static double tau = 5e-3;
+  const auto first_order = [](double t) { return 1.0 - std::exp(-t / tau); };
+  const PressureSeries fast = sampled(first_order, 1e-4, 0.15);
+  const StepMetrics mf = step_metrics(fast.t, fast.Ps, 1.0, 0.02);
+  CHECK(steadiness(fast.t, fast.Ps, mf, 0.02).steady);
+  // tau = 40 ms: y(0.15) = 0.976 and the tail mean moved by ~0.08 from 75 ms, far more than
+  // kSteadyDrift * 0.02 = 4e-4.
+  tau = 40e-3;
+  const PressureSeries slow = sampled(first_order, 1e-4, 0.15);
+  const StepMetrics ms = step_metrics(slow.t, slow.Ps, 1.0, 0.02);
+  const Steadiness st = steadiness(slow.t, slow.Ps, ms, 0.02);
+  CHECK_FALSE(st.steady);
+  CHECK(st.allowed == Approx(kSteadyDrift * 0.02 * ms.final_pressure));
+  CHECK(st.drift > 0.05);
+}
+
+TEST_CASE("the integrator's step limit is a ModelError, not a hang", "[nonlinear]") {
+  const Config c = load_config(kBaseline);
+  NonlinearOptions opt;
+  opt.max_steps = 10;  // the baseline needs hundreds
+  try {
+    simulate_nonlinear(c.valve, c.demand.current, c.solver, opt);
+    FAIL("no ModelError");
+  } catch (const ModelError& e) {
+    CHECK(e.kind() == ModelFailure::solver_steps);
+    CHECK_THAT(e.what(), Catch::Contains("10 steps"));
+  }
+  SolverSettings s = c.solver;
+  s.horizon = 1e9;  // 1e13 samples: refused before any allocation
+  CHECK_THROWS_AS(simulate_nonlinear(c.valve, c.demand.current, s), ModelError);
 }
