@@ -63,9 +63,12 @@ void throw_model_input_error(const Config& c, const ModelError& e, std::string_v
   switch (e.kind()) {
     case ModelFailure::solver_steps:
       throw InputError(fmt::format(
-          "{}: {}: {}: the tolerances cannot be met (also {}); allowed: tolerances the "
-          "Dormand-Prince 5(4) solver meets within its step limit (loosen them)",
-          key_head(c, "solver.abs_tol"), what, e.what(), key_locations(c, {"solver.rel_tol"})));
+          "{}: {}: {}: the tolerances are too tight, or the valve too stiff for the explicit "
+          "solver (its fastest modes: {}); allowed: tolerances and valve parameters that the "
+          "Dormand-Prince 5(4) solver meets within its step limit (also {})",
+          key_head(c, "solver.abs_tol"), what, e.what(),
+          key_locations(c, {"valve.torque_motor.Ja", "valve.spool.mv", "valve.flow.Vt"}),
+          key_locations(c, {"solver.rel_tol"})));
     case ModelFailure::horizon:
       throw InputError(fmt::format(
           "{}: {}: {}: the horizon is too short for this valve (Eq. 49 is not judged on an "

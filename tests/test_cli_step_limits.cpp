@@ -187,6 +187,18 @@ TEST_CASE("solver keys the solver cannot take are refused, exit 2 naming the key
   }
 }
 
+TEST_CASE("a response the solver cannot integrate in its step limit is an input error", "[cli]") {
+  // Ja = 1e-12 kg·m² (inside its range) makes the armature mode sqrt((Ka - Km)/Ja) = 5e6 rad/s:
+  // the explicit Dormand-Prince solver reaches ~1.3 ms of 0.15 s in its 10^6 steps. Exit 2
+  // naming the tolerances and the stiff parameters, in bounded time (not a hang).
+  const Result r = run_limited("step " + config_with({{"Ja", "1e-12"}}, "stiff") + " --json", 60);
+  CHECK(r.exit_code == 2);
+  CHECK(r.out.empty());
+  CHECK_THAT(r.err, Catch::Contains("solver.abs_tol") && Catch::Contains("solver.rel_tol") &&
+                        Catch::Contains("valve.torque_motor.Ja") &&
+                        Catch::Contains("1000000 steps"));
+}
+
 TEST_CASE("a long horizon is bounded work: the printed series is decimated", "[cli]") {
   // 100 s (the longest allowed) every 0.1 ms: 1,000,001 samples for the metrics, at most
   // 20,001 printed (every 50th, the last kept).
