@@ -84,7 +84,7 @@ struct ClassState {
 
 SerialReference::SerialReference(const Config& c, std::uint64_t samples)
     : run_(prepare_run(c, RunOverrides{samples, std::nullopt, 1, std::nullopt})),
-      nominal_{degradation_model(c), c.life.trajectory},
+      nominal_(nominal_sample_model(c, run_.inputs)),
       erosion_strata_(run_.mc.erosion_particles),
       cursor_(run_.plan->cursor()),
       u_(run_.inputs.size()) {

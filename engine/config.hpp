@@ -4,18 +4,27 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/config_clamping.hpp"
 #include "engine/config_erosion.hpp"
 #include "engine/config_life.hpp"
 #include "engine/config_monte_carlo.hpp"
+#include "engine/derived_params.hpp"
 #include "models/mission.hpp"
 #include "models/valve_params.hpp"
 
 namespace servolife {
 
 class TableReader;
+
+// Why the step-response keys (valve dynamics, solver, the settling and overshoot criteria) are
+// inert for the Monte-Carlo life model.
+inline constexpr std::string_view kStepResponseOnly =
+    "the life model takes kp_crit from the static force balance of Eq. 49 (the spool at rest on "
+    "the supply edge), not from a step response: the key is read by step, threshold and "
+    "sensitivity";
 struct KeyDoc;
 struct TomlDocument;
 
@@ -36,7 +45,16 @@ struct Config {
   PilotGainModel gain{};             // [pilot_gain]: erosion length -> pressure gain (Eqs. 30-32)
   MonteCarloSettings monte_carlo{};  // [monte_carlo] (optional: defaults)
   std::vector<UncertainParameter> uncertainty;  // [[uncertainty.parameter]] (optional)
+  std::vector<DerivedValue> derived;            // kq, kc, Fmax: derived or overridden
+  // The parsed document with its read record (TomlDocument::model_reads/inert): which keys the
+  // life model reads, for study paths (config_override) and uncertain inputs.
+  std::shared_ptr<const TomlDocument> document;
 };
+
+// InputError unless the Monte-Carlo life model reads `path` as configured (study paths and
+// [[uncertainty.parameter]] paths): "key 'PATH' is not read by the life model: WHY". `where`
+// prefixes the message (file:line of the uncertain input; empty for a study path).
+void require_life_model_reads(const Config& c, std::string_view path, std::string_view where);
 
 // Parse, read every section, reject unknown keys, then validate(). Throws InputError.
 Config load_config(const std::filesystem::path& file);

@@ -155,8 +155,18 @@ PilotGainModel read_pilot_gain(const TableReader& t) {
   const std::string model = t.text("model", {"eq32", "curve"});
   std::optional<PilotGainModel> eq32;
   std::optional<PilotGainModel> curve;
-  if (const auto e = t.optional_table("eq32")) eq32 = make_eq32_checked(*e, read_eq32(*e));
-  if (const auto c = t.optional_table("curve")) curve = read_curve(*c);
+  // The table the model does not use is read for the figures (Fig. 10): inert for the life.
+  const std::string unused = fmt::format(
+      "pilot_gain.model = \"{}\" ({}) takes the gain from [pilot_gain.{}]; this table only "
+      "feeds the figures (`servolife curves ... gain`)",
+      model, t.line_of("model"), model);
+  if (const auto e = t.optional_table("eq32")) {
+    const TableReader r = model == "eq32" ? *e : e->not_in_life_model(unused);
+    eq32 = make_eq32_checked(r, read_eq32(r));
+  }
+  if (const auto c = t.optional_table("curve")) {
+    curve = read_curve(model == "curve" ? *c : c->not_in_life_model(unused));
+  }
   if (model == "eq32") {
     if (!eq32) t.fail("model", "model = \"eq32\" needs a [pilot_gain.eq32] table");
     return *eq32;

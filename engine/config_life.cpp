@@ -1,8 +1,11 @@
 #include "engine/config_life.hpp"
 
+#include <limits>
+
 #include <fmt/format.h>
 
 #include "distributions/cleanliness.hpp"
+#include "engine/derived_params.hpp"
 #include "engine/toml_reader.hpp"
 
 namespace servolife {
@@ -97,14 +100,19 @@ TrajectoryParams read_trajectory(const TableReader& t) {
 
 LifeSettings read_life(const TableReader& t) {
   LifeSettings s;
-  const std::vector<double> classes = t.numbers("report_classes", "class", Range::closed(-2, 12));
+  const std::vector<double> classes =
+      t.not_in_life_model("it lists the classes of `servolife life`'s table; the Monte-Carlo "
+                          "life follows [life.trajectory]")
+          .numbers("report_classes", "class", Range::closed(-2, 12));
   for (double c : classes) {
     if (c != static_cast<int>(c)) {
       t.fail("report_classes", fmt::format("{} is not a whole class", c));
     }
     s.report_classes.push_back(static_cast<int>(c));
   }
-  s.max_friction = t.number("max_friction_N", "N", Range::positive());
+  // Derived (engine/derived_params.hpp) unless given: NaN until then.
+  s.max_friction = t.derived_number("max_friction_N", "N", Range::positive(), kFmaxFormula)
+                       .value_or(std::numeric_limits<double>::quiet_NaN());
   s.wear_density = t.number("wear_density", "kg/m³", Range::positive());
   s.trajectory = read_trajectory(t.table("trajectory"));
   return s;

@@ -111,6 +111,19 @@ void write_value(toml::table& root, std::string_view path, double value) {
   }
 }
 
+// A study path must be a key the life model reads as configured: an inert key (read for other
+// commands, or superseded by a model choice) is refused with the reason; a key no reader asks
+// for is refused naming its table's model choice when it is a model input (p_up of a
+// progressive trajectory), else the document's re-read reports it as an unknown key.
+void check_life_model_reads(const Config& base, std::string_view path) {
+  if (base.document == nullptr) return;
+  const KeyUse use = life_model_use(*base.document, path);
+  if (use.kind == KeyUse::Kind::inert ||
+      (use.kind == KeyUse::Kind::not_read && find_input(path) != nullptr)) {
+    require_life_model_reads(base, path, {});
+  }
+}
+
 std::shared_ptr<TomlDocument> parse_base(const Config& base) {
   return parse_toml_string(base.source_text, base.source);
 }
@@ -136,6 +149,7 @@ Config apply_overrides(const Config& base, std::span<const ConfigOverride> overr
   try {
     for (const ConfigOverride& o : overrides) {
       if (find_uncertain(base, o.path) == nullptr) {
+        check_life_model_reads(base, o.path);
         write_value(doc->root, o.path, o.value);
       } else if (const toml::node* n = find_node(doc->root, o.path);
                  n != nullptr && n->is_integer() && o.value != std::round(o.value)) {

@@ -59,7 +59,7 @@ PreparedRun prepare_run(const Config& c, const RunOverrides& o) {
   }
 
   run.inputs = resolve_uncertain_inputs(c.uncertainty);
-  SampleModel nominal{degradation_model(c), c.life.trajectory};
+  SampleModel nominal = nominal_sample_model(c, run.inputs);
   LifeEvaluatorSettings es;
   es.erosion_particles = run.mc.erosion_particles;
   es.clamping_particles = run.mc.clamping_particles;
@@ -96,6 +96,11 @@ PreparedRun prepare_run(const Config& c, const RunOverrides& o) {
   m.trajectory = describe_trajectory(c.life.trajectory);
   m.version = kVersion;
   m.sample_revision = kSampleRevision;
+  for (const DerivedValue& d : c.derived) {
+    m.derived.push_back({std::string(d.definition->path), std::string(d.definition->unit),
+                         std::string(d.definition->formula), derived_source(d, c), d.value,
+                         d.formula_value});
+  }
   return run;
 }
 

@@ -257,6 +257,15 @@ nlohmann::json summary_json(const RunMetadata& meta, const std::vector<Uncertain
                            {"unit", std::string(in.definition->unit)},
                            {"distribution", describe(in.distribution)}});
   }
+  j["derived_parameters"] = nlohmann::json::array();
+  for (const auto& d : meta.derived) {
+    j["derived_parameters"].push_back({{"path", d.path},
+                                       {"unit", d.unit},
+                                       {"value", d.value},
+                                       {"source", d.source},
+                                       {"formula", d.formula},
+                                       {"formula_value", d.formula_value}});
+  }
   j["life"] = life_json(s);
   nlohmann::json rel = {{"flights", nlohmann::json::array()},
                         {"R", nlohmann::json::array()},
@@ -310,6 +319,11 @@ std::string summary_text(const RunMetadata& meta, const std::vector<UncertainInp
   for (const auto& in : inputs) {
     out += fmt::format("  {:<42} {} [{}]\n", in.definition->path, describe(in.distribution),
                        in.definition->unit);
+  }
+  for (const auto& d : meta.derived) {
+    if (d.source != "override") continue;
+    out += fmt::format("override: {} = {:.6g} {} (derived would be {:.6g})\n", d.path, d.value,
+                       d.unit, d.formula_value);
   }
   const int pct = static_cast<int>(std::lround(s.confidence * 100));
   out += fmt::format("\nlife in flights ({} % intervals)\n", pct);

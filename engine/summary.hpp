@@ -17,6 +17,14 @@
 
 namespace servolife {
 
+// A derived parameter of the run (engine/derived_params.hpp), as summary.json reports it.
+struct DerivedParameterReport {
+  std::string path, unit, formula;
+  std::string source;          // "derived", "override" (the config writes it) or "uncertain"
+  double value = 0.0;          // what the model uses (the nominal value when uncertain)
+  double formula_value = 0.0;  // what the formula gives from the config's primaries
+};
+
 struct RunMetadata {
   std::string config;
   std::string config_sha256;
@@ -28,6 +36,7 @@ struct RunMetadata {
   std::string trajectory;
   std::string version;
   std::uint32_t sample_revision = 0;  // kSampleRevision of the build that ran the samples
+  std::vector<DerivedParameterReport> derived;
 };
 
 // ISO 8601 UTC, to the second ("2026-12-14T23:45:12Z"): summary.json's timing.finished_utc.

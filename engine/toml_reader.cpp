@@ -169,8 +169,31 @@ std::string TableReader::path(std::string_view key) const {
 }
 
 const toml::node* TableReader::find(std::string_view key) const {
-  doc_->requested.insert(path(key));
+  std::string full = path(key);
+  doc_->requested.insert(full);
+  if (inert_why_.empty()) {
+    doc_->model_reads.insert(std::move(full));
+  } else {
+    doc_->inert.emplace(std::move(full), inert_why_);
+  }
   return table_->get(key);
+}
+
+TableReader TableReader::not_in_life_model(std::string why) const {
+  TableReader view = *this;
+  view.inert_why_ = std::move(why);
+  return view;
+}
+
+std::optional<double> TableReader::derived_number(std::string_view key, std::string_view unit,
+                                                  Range range, std::string_view formula) const {
+  const RecordScope scope(*doc_);
+  if (scope.outer()) {
+    record(key,
+           key_doc("number", unit, range.describe(), false, fmt::format("derived: {}", formula)));
+  }
+  if (!has(key)) return std::nullopt;
+  return number(key, unit, range);
 }
 
 void TableReader::mark(std::string_view key) const {
@@ -311,6 +334,9 @@ std::string TableReader::text(std::string_view key,
     fail(key, fmt::format("value \"{}\" is not allowed; allowed: {}", v, join_allowed(allowed)));
   }
   mark(key);
+  if (allowed.size()) {
+    doc_->choices[path(key)] = fmt::format("{} = \"{}\" ({})", path(key), v, line_of(key));
+  }
   return v;
 }
 
@@ -379,7 +405,9 @@ TableReader TableReader::table(std::string_view key) const {
   const auto* t = n.as_table();
   if (t == nullptr) fail(key, fmt::format("expected a table, got {}", type_name(n)));
   mark(key);
-  return TableReader(doc_, t, path(key), t->source());
+  TableReader sub(doc_, t, path(key), t->source());
+  sub.inert_why_ = inert_why_;
+  return sub;
 }
 
 std::optional<TableReader> TableReader::optional_table(std::string_view key) const {
@@ -402,6 +430,7 @@ std::vector<TableReader> TableReader::array_of_tables(std::string_view key) cons
   for (std::size_t i = 0; i < arr->size(); ++i) {
     const auto* t = arr->get(i)->as_table();
     out.push_back(TableReader(doc_, t, fmt::format("{}[{}]", path(key), i), t->source()));
+    out.back().inert_why_ = inert_why_;
   }
   return out;
 }
@@ -452,6 +481,30 @@ void check_table(const TomlDocument& doc, const toml::table& table, const std::s
 
 void TableReader::reject_unused() const {
   check_table(*doc_, doc_->root, "");
+}
+
+KeyUse life_model_use(const TomlDocument& doc, std::string_view path) {
+  const std::string p(path);
+  if (doc.model_reads.count(p)) return {KeyUse::Kind::read, {}};
+  if (const auto it = doc.inert.find(p); it != doc.inert.end()) {
+    return {KeyUse::Kind::inert, it->second};
+  }
+  // Not asked for: name the model choices of its table (the trajectory kind, the gain model).
+  const auto dot = p.rfind('.');
+  const std::string table = dot == std::string::npos ? "" : p.substr(0, dot);
+  const std::string leaf = dot == std::string::npos ? p : p.substr(dot + 1);
+  std::string choices;
+  for (const auto& [key, text] : doc.choices) {
+    const auto kdot = key.rfind('.');
+    if ((kdot == std::string::npos ? "" : key.substr(0, kdot)) != table) continue;
+    choices += (choices.empty() ? "" : ", ") + text;
+  }
+  if (choices.empty()) {
+    return {KeyUse::Kind::not_read,
+            fmt::format("no reader of [{}] asks for '{}'", table.empty() ? "top level" : table,
+                        leaf)};
+  }
+  return {KeyUse::Kind::not_read, fmt::format("{} reads no '{}'", choices, leaf)};
 }
 
 }  // namespace servolife

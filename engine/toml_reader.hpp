@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -66,7 +67,28 @@ struct TomlDocument {
   std::set<std::string> requested;  // full dotted paths any reader asked for
   std::vector<KeyDoc> key_docs;     // every reader call, in call order (outermost calls only)
   int record_depth = 0;             // > 0 while a TableReader call is running
+  // What the Monte-Carlo life model reads (life_model_use): paths asked for through an ordinary
+  // reader, and paths asked for only through a not_in_life_model() view (path -> why it is
+  // inert). Uncertain inputs and study paths (sweep, elasticity, require) must name a key the
+  // model reads.
+  std::set<std::string> model_reads;
+  std::map<std::string, std::string> inert;
+  // The model choices: every string key read with a fixed set of values (a trajectory kind, a
+  // gain model), path -> `path = "value" (file:line)`.
+  std::map<std::string, std::string> choices;
 };
+
+// Whether the life model, as configured, reads the key at `path` (dotted, with array indices).
+struct KeyUse {
+  enum class Kind : std::uint8_t {
+    read,      // a reader asked for it for the life model
+    inert,     // read only for other commands, or superseded by a model choice
+    not_read,  // no reader asked for it
+  };
+  Kind kind = Kind::not_read;
+  std::string why;  // inert / not_read: what makes it so, naming the model choice and its line
+};
+KeyUse life_model_use(const TomlDocument& doc, std::string_view path);
 
 std::shared_ptr<TomlDocument> parse_toml_string(std::string_view text, const std::string& name);
 
@@ -101,6 +123,16 @@ class TableReader {
   std::vector<TableReader> array_of_tables(std::string_view key) const;  // [[key]]
   std::vector<std::string> keys() const;  // keys present in this table (marks none as read)
 
+  // An optional number whose default the caller computes from other keys: nullopt when absent.
+  // The config reference shows "derived: `formula`" as its default.
+  std::optional<double> derived_number(std::string_view key, std::string_view unit, Range range,
+                                       std::string_view formula) const;
+
+  // This table, read for other commands than the Monte-Carlo life model: every key asked for
+  // through the view (and its sub-tables) is recorded as inert, `why` saying which model
+  // choice makes it so (TomlDocument::inert).
+  TableReader not_in_life_model(std::string why) const;
+
   // Location text "file:line:col" of a key (or of this table when key is empty).
   std::string where(std::string_view key = {}) const;
   std::string path(std::string_view key) const;     // dotted path of a key in this table
@@ -125,6 +157,7 @@ class TableReader {
   const toml::table* table_;
   std::string prefix_;
   toml::source_region region_;
+  std::string inert_why_;  // non-empty: a not_in_life_model() view
 };
 
 // Levenshtein distance, for "did you mean".

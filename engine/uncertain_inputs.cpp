@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "engine/config_monte_carlo.hpp"
+#include "engine/derived_params.hpp"
 #include "engine/input_error.hpp"
 #include "engine/units.hpp"
 
@@ -113,6 +114,17 @@ void finish_inputs(SampleModel& m) {
     m.degradation.clamping.eccentricity =
         m.eccentricity_fraction * m.degradation.clamping.clearance;
   }
+  DegradationModel& d = m.degradation;
+  for (const DerivedDefinition* def : m.rederived) {
+    def->set(d, def->compute(d.valve, d.demand, d.clamping));
+  }
+}
+
+std::string_view replaced_key(std::string_view input_path) {
+  if (input_path == "clamping.geometry.eccentricity_fraction") {
+    return "clamping.geometry.eccentricity_um";
+  }
+  return {};
 }
 
 const std::vector<InputDefinition>& input_definitions() {

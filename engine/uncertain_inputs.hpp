@@ -15,6 +15,8 @@
 
 namespace servolife {
 
+struct DerivedDefinition;
+
 // The per-sample model: the degradation model plus the trajectory.
 struct SampleModel {
   DegradationModel degradation;
@@ -22,9 +24,12 @@ struct SampleModel {
   // e1 as a fraction of h (the paper's "eccentricity 15-20 %"), applied after all inputs so
   // that it follows a sampled clearance; NaN when not given.
   double eccentricity_fraction = std::numeric_limits<double>::quiet_NaN();
+  // Derived parameters recomputed from the sample's primaries (engine/derived_params.hpp).
+  std::vector<const DerivedDefinition*> rederived{};
 };
 
-// Apply derived inputs after every sampled value is in place (eccentricity_fraction).
+// Apply derived inputs after every sampled value is in place (eccentricity_fraction, then the
+// derived parameters of `rederived`).
 void finish_inputs(SampleModel& m);
 
 // What a parameter feeds, so the engine knows what it must recompute per sample.
@@ -50,6 +55,9 @@ struct InputDefinition {
 const std::vector<InputDefinition>& input_definitions();
 // nullptr if `path` is not one of them.
 const InputDefinition* find_input(std::string_view path);
+// The config key an input is another parameterisation of (the input sets it), or "": an
+// uncertain clamping.geometry.eccentricity_fraction sets clamping.geometry.eccentricity_um.
+std::string_view replaced_key(std::string_view input_path);
 
 // A resolved uncertain input (definition + distribution), in plan-dimension order.
 struct UncertainInput {

@@ -219,7 +219,7 @@ void check_condition_corners(const SampledCondition& condition, const SampleMode
 
 void validate_sampled_inputs(const Config& c, const std::vector<UncertainInput>& inputs) {
   if (inputs.empty()) return;
-  const SampleModel nominal{degradation_model(c), c.life.trajectory};
+  const SampleModel nominal = nominal_sample_model(c, inputs);
   for (const SampledCondition& condition : sampled_conditions()) {
     check_condition_corners(condition, nominal, inputs, c.uncertainty);
   }
