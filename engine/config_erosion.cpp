@@ -37,13 +37,23 @@ void read_jet(const TableReader& j, ErosionParams& p) {
   p.velocity_coefficient = j.number("velocity_coefficient", "-", Range::open_closed(0.0, 1.0));
 }
 
-void read_geometry(const TableReader& g, ErosionParams& p) {
+// `boss_view` reads the boss width: inert for the life model when the offset it evaluates the
+// rate at lies on the boss whatever its width (read_erosion).
+void read_geometry(const TableReader& g, const TableReader& boss_view, ErosionParams& p) {
   const auto pos = Range::positive();
   p.nozzle_width = g.number("nozzle_width_mm", "mm", pos) * kMm;
-  p.nozzle_depth = g.number("nozzle_depth_mm", "mm", pos) * kMm;
+  // Eq. 29 per unit boss area: the particle mass flow through the jet (∝ its area Cc·w·H) and
+  // the rate per unit mass flow (∝ 1/area) cancel H; it sets the pilot flow of the figures.
+  p.nozzle_depth = g.not_in_life_model(
+                        "the erosion rate of a class does not depend on it: the particle mass "
+                        "flow through the jet (∝ its area Cc·w·H) and the rate per unit mass "
+                        "flow (∝ 1/area) cancel H (Eq. 29 per unit boss area); it sets the pilot "
+                        "flow of the figures")
+                       .number("nozzle_depth_mm", "mm", pos) *
+                   kMm;
   p.contraction_coefficient =
       g.number("contraction_coefficient", "-", Range::open_closed(0.0, 1.0));
-  p.boss_width = g.number("boss_width_mm", "mm", pos) * kMm;
+  p.boss_width = boss_view.number("boss_width_mm", "mm", pos) * kMm;
   p.standoff = g.number("standoff_mm", "mm", pos) * kMm;
   p.mixing_layer_spread = g.number("mixing_layer_spread", "-", pos);
 }
@@ -146,7 +156,18 @@ ErosionParams read_erosion(const TableReader& t) {
   p.max_rebounds =
       static_cast<int>(t.integer("max_rebounds", Range::closed(0.0, 20.0), "rebounds"));
   read_jet(t.table("jet"), p);
-  read_geometry(t.table("geometry"), p);
+  // The peak rate is at the boss point nearest the jet axis, xi = max(0, |offset| - width/2)
+  // (make_erosion_kernel): at offset 0 that is the axis for every boss width.
+  const TableReader g = t.table("geometry");
+  const TableReader boss_view =
+      p.operating_offset == 0.0
+          ? g.not_in_life_model(fmt::format(
+                "erosion.deflector_offset_mm = 0 ({}) evaluates the rate on the jet axis, which "
+                "lies on the boss for every boss width (the peak is at max(0, |offset| - "
+                "width/2) from the axis)",
+                t.line_of("deflector_offset_mm")))
+          : g;
+  read_geometry(g, boss_view, p);
   read_particles(t.table("particles"), p);
   return p;
 }
