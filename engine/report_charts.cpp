@@ -116,6 +116,10 @@ ReportFigure reliability_figure(const ReportInputs& in, const LifeFits& fits) {
   const Reliability r = empirical_reliability(s);
   const int pct = confidence_percent(s);
   ReportFigure f{"reliability", "Reliability R(N)", "", ""};
+  if (r.flights.empty()) {
+    f.caption = "Not drawn: summary.json's reliability grid and Kaplan–Meier table are empty.";
+    return f;
+  }
   svg::Chart c(f.title, {kLife}, svg::Axis("reliability R(N) [–]").range(0.0, 1.0));
   if (r.kaplan_meier) {
     c.band(fmt::format("{} % band", pct), r.flights, r.lower, r.upper, band_style(0), true);
@@ -157,48 +161,25 @@ struct ReportHistogram {
 };
 
 std::optional<ReportHistogram> report_histogram(const ReportInputs& in) {
-  if (const auto* h = json_object(in.summary, "/life_histogram")) {
-    const auto* edges = json_array(*h, "/edges");
-    const auto* counts = json_array(*h, "/counts");
-    if (edges && counts && counts->size() + 1 == edges->size() && !counts->empty()) {
-      return ReportHistogram{numbers(*edges), numbers(*counts), json_number(*h, "/zero_life"),
-                             json_number(*h, "/censored"), "summary.json life_histogram"};
-    }
+  if (const auto* h = summary_histogram(in.summary)) {
+    return ReportHistogram{numbers(h->at("edges")), numbers(h->at("counts")),
+                           json_number(*h, "/zero_life"), json_number(*h, "/censored"),
+                           "summary.json life_histogram"};
   }
-  if (!in.samples) return std::nullopt;
-  ReportHistogram h;
-  h.source = "samples.csv";
-  std::vector<double> lives;
-  double zero = 0, censored = 0;
-  for (std::size_t i = 0; i < in.samples->life.size(); ++i) {
-    const double l = in.samples->life[i];
-    if (in.samples->censored[i]) {
-      ++censored;
-    } else if (l <= 0) {
-      ++zero;
-    } else {
-      lives.push_back(l);
-    }
-  }
-  h.zero_life = zero;
-  h.censored = censored;
-  if (lives.empty()) return std::nullopt;
-  const double top = *std::ranges::max_element(lives);
-  const double width = svg::nice_number(top / 40, true);
-  const int bins = static_cast<int>(std::ceil(top / width));
-  h.counts.assign(bins, 0.0);
-  for (int i = 0; i <= bins; ++i) h.edges.push_back(i * width);
-  for (double l : lives) h.counts[std::min(bins - 1, static_cast<int>(l / width))] += 1;
-  return h;
+  if (!in.samples || !in.samples->histogram) return std::nullopt;
+  return ReportHistogram{in.samples->histogram->edges, in.samples->histogram->counts,
+                         static_cast<double>(in.samples->zero_life),
+                         static_cast<double>(in.samples->censored), "samples.csv"};
 }
 
 ReportFigure histogram_figure(const ReportInputs& in, const LifeFits& fits) {
   ReportFigure f{"histogram", "Life histogram and fitted densities", "", ""};
   const std::optional<ReportHistogram> h = report_histogram(in);
   if (!h) {
-    f.caption =
-        "Missing: summary.json has no life_histogram and DIR/samples.csv is absent "
-        "(run with --samples-csv), or no sample failed at a positive life.";
+    f.caption = fmt::format("Missing: summary.json has no life_histogram and {}.",
+                            in.samples ? "no sample of samples.csv failed at a positive life"
+                            : in.samples_note.empty() ? "samples.csv was not read"
+                                                      : in.samples_note);
     return f;
   }
   const double w = (h->edges.back() - h->edges.front()) / static_cast<double>(h->counts.size());
@@ -390,24 +371,32 @@ std::vector<double> average_ranks(const std::vector<double>& v) {
 
 struct InputInfluence {
   std::string path;
-  double rho;  // Spearman rank correlation with the life
-  const std::vector<double>* values;
+  double rho;          // Spearman rank correlation with the life
+  std::size_t column;  // index into SampleLives::input_names
 };
 
-// Inputs by |Spearman rho| with the life, largest first; constant columns are left out.
+// Inputs by |Spearman rho| with the life (over the rank subsample), largest first; constant
+// columns are left out.
 std::vector<InputInfluence> input_influence(const SampleLives& s) {
-  const std::vector<double> life_rank = average_ranks(s.life);
+  const std::vector<double> life_rank = average_ranks(s.rank.life);
   std::vector<InputInfluence> out;
-  for (const auto& [path, values] : s.inputs) {
+  for (std::size_t j = 0; j < s.input_names.size(); ++j) {
+    const std::vector<double>& values = s.rank.inputs[j];
+    if (values.size() < 2) continue;
     const auto [lo, hi] = std::ranges::minmax(values);
     if (!(hi > lo)) continue;
     const double rho =
         boost::math::statistics::correlation_coefficient(average_ranks(values), life_rank);
-    if (std::isfinite(rho)) out.push_back({path, rho, &values});
+    if (std::isfinite(rho)) out.push_back({s.input_names[j], rho, j});
   }
   std::ranges::stable_sort(
       out, [](const auto& a, const auto& b) { return std::abs(a.rho) > std::abs(b.rho); });
   return out;
+}
+
+// "every 50th" (or "every 1" for all rows, as before).
+std::string every(std::uint64_t stride) {
+  return fmt::format("every {}{}", stride, stride == 1 ? "" : "th");
 }
 
 std::string input_unit(const nlohmann::json& summary, const std::string& path) {
@@ -426,7 +415,10 @@ std::vector<ReportFigure> input_figures(const ReportInputs& in) {
       in.samples ? input_influence(*in.samples) : std::vector<InputInfluence>{};
   if (inf.empty()) {
     bars.caption = scatter.caption =
-        "Missing: DIR/samples.csv is absent (run with --samples-csv) or no input was uncertain.";
+        in.samples
+            ? "Missing: no input of samples.csv varies (no input was uncertain)."
+            : fmt::format("Missing: {}.",
+                          in.samples_note.empty() ? "samples.csv was not read" : in.samples_note);
     return {bars, scatter};
   }
   std::vector<std::string> names;
@@ -440,17 +432,18 @@ std::vector<ReportFigure> input_figures(const ReportInputs& in) {
   c.add({"ρ(input, life)", rho, {}, {}, {}, band_style(0, 0.85)});
   bars.svg = c.render(svg::kReportChartWidth,
                       std::max(svg::kReportChartHeight, 110 + 22 * static_cast<int>(names.size())));
+  const SampleLives& sl = *in.samples;
+  const std::string over = sl.rank.stride == 1
+                               ? fmt::format("{} samples", sl.rows)
+                               : fmt::format("{} of the {} samples ({})", sl.rank.life.size(),
+                                             sl.rows, every(sl.rank.stride));
   bars.caption = fmt::format(
-      "Spearman's ρ between each sampled input and the life over {} samples (samples.csv), by "
+      "Spearman's ρ between each sampled input and the life over {} (samples.csv), by "
       "|ρ|: negative means a larger input value shortens the life.",
-      in.samples->life.size());
+      over);
   const InputInfluence& top = inf.front();
-  const std::size_t n = in.samples->life.size(), stride = (n + 1999) / 2000;
-  std::vector<double> x, y;
-  for (std::size_t i = 0; i < n; i += stride) {
-    x.push_back((*top.values)[i]);
-    y.push_back(in.samples->life[i]);
-  }
+  const std::vector<double>& x = sl.scatter.inputs[top.column];
+  const std::vector<double>& y = sl.scatter.life;
   svg::Chart sc(scatter.title,
                 svg::Axis(fmt::format("{} [{}]", top.path, input_unit(in.summary, top.path))),
                 svg::Axis(kLife).from_zero());
@@ -460,8 +453,8 @@ std::vector<ReportFigure> input_figures(const ReportInputs& in) {
   dots.in_legend = false;
   sc.scatter("", x, y, dots);
   scatter.svg = sc.render(svg::kReportChartWidth, svg::kReportChartHeight);
-  scatter.caption = fmt::format("{} of the {} samples (every {}{}), ρ = {:.2f}.", x.size(), n,
-                                stride, stride == 1 ? "" : "th", top.rho);
+  scatter.caption = fmt::format("{} of the {} samples ({}), ρ = {:.2f}.", x.size(), sl.rows,
+                                every(sl.scatter.stride), top.rho);
   return {bars, scatter};
 }
 
@@ -517,16 +510,27 @@ ReportFigure curve_figure(const DegradationModel& m, int cls, const std::string&
 
 }  // namespace
 
+namespace {
+// summary.json's parameters may be anything finite (1e300, 1e-300): Boost's overflow and
+// domain errors become inf/NaN, which the charts leave out, instead of exceptions.
+using Quiet = boost::math::policies::policy<
+    boost::math::policies::domain_error<boost::math::policies::ignore_error>,
+    boost::math::policies::overflow_error<boost::math::policies::ignore_error>,
+    boost::math::policies::underflow_error<boost::math::policies::ignore_error>,
+    boost::math::policies::evaluation_error<boost::math::policies::ignore_error>>;
+}  // namespace
+
 double FittedLife::cdf(double x) const {
   if (!(x > 0)) return 0.0;
-  return weibull ? boost::math::cdf(boost::math::weibull_distribution<>(p1, p2), x)
-                 : boost::math::cdf(boost::math::lognormal_distribution<>(p1, p2), x);
+  if (!std::isfinite(x)) return 1.0;
+  return weibull ? boost::math::cdf(boost::math::weibull_distribution<double, Quiet>(p1, p2), x)
+                 : boost::math::cdf(boost::math::lognormal_distribution<double, Quiet>(p1, p2), x);
 }
 
 double FittedLife::pdf(double x) const {
-  if (!(x > 0)) return 0.0;
-  return weibull ? boost::math::pdf(boost::math::weibull_distribution<>(p1, p2), x)
-                 : boost::math::pdf(boost::math::lognormal_distribution<>(p1, p2), x);
+  if (!(x > 0) || !std::isfinite(x)) return 0.0;
+  return weibull ? boost::math::pdf(boost::math::weibull_distribution<double, Quiet>(p1, p2), x)
+                 : boost::math::pdf(boost::math::lognormal_distribution<double, Quiet>(p1, p2), x);
 }
 
 LifeFits parse_life_fits(const nlohmann::json& s) {

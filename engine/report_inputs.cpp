@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <ctime>
-#include <sstream>
+#include <fstream>
 
 #include <fmt/format.h>
 
@@ -30,7 +30,8 @@ std::string utc_text(std::time_t t) {
 // named in the report where it would appear.
 void check_summary(const nlohmann::json& s, const std::filesystem::path& file) {
   if (!s.is_object()) throw InputError(fmt::format("{}: not a JSON object", file.string()));
-  for (const char* p : {"/samples", "/life/mean", "/life/mean_lower", "/life/mean_upper"}) {
+  // mean_lower/mean_upper (and sd, se) are null below two samples: optional.
+  for (const char* p : {"/samples", "/life/mean"}) {
     if (!json_number(s, p)) {
       throw InputError(
           fmt::format("{}: missing or non-numeric field {} (is this a servolife "
@@ -61,50 +62,6 @@ void check_summary(const nlohmann::json& s, const std::filesystem::path& file) {
       }
     }
   }
-}
-
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream ls(line);
-  for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
-  return cells;
-}
-
-std::optional<double> parse_number(const std::string& cell) {
-  char* end = nullptr;
-  const double v = std::strtod(cell.c_str(), &end);
-  if (end == cell.c_str() || *end != '\0' || !std::isfinite(v)) return std::nullopt;
-  return v;
-}
-
-// Lives, censoring and the sampled inputs (the columns between index and life_flights) of
-// samples.csv; empty on any irregularity, since the file is optional extra data.
-std::optional<SampleLives> read_samples_csv(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (!std::filesystem::exists(file, ec)) return std::nullopt;
-  std::istringstream in(read_text_file(file, "samples.csv"));
-  std::string line;
-  if (!std::getline(in, line)) return std::nullopt;
-  const std::vector<std::string> header = split_csv(line);
-  const auto life_col = std::find(header.begin(), header.end(), "life_flights") - header.begin();
-  const auto censored_col = std::find(header.begin(), header.end(), "censored") - header.begin();
-  if (life_col >= std::ssize(header) || censored_col >= std::ssize(header)) return std::nullopt;
-  SampleLives lives;
-  for (std::ptrdiff_t j = 1; j < life_col; ++j) lives.inputs.push_back({header[j], {}});
-  while (std::getline(in, line)) {
-    const std::vector<std::string> cells = split_csv(line);
-    if (cells.size() != header.size()) return std::nullopt;
-    const auto life = parse_number(cells[life_col]);
-    if (!life) return std::nullopt;
-    lives.life.push_back(*life);
-    lives.censored.push_back(cells[censored_col] == "1");
-    for (std::ptrdiff_t j = 1; j < life_col; ++j) {
-      const auto v = parse_number(cells[j]);
-      if (!v) return std::nullopt;
-      lives.inputs[j - 1].second.push_back(*v);
-    }
-  }
-  return lives;
 }
 
 }  // namespace
@@ -205,15 +162,10 @@ ReportInputs load_report_inputs(const std::filesystem::path& dir, std::string ge
                     "servolife run CONFIG --out {} (same config) and then servolife report {}",
                     summary_file.string(), dir.string(), dir.string(), dir.string()));
   }
-  const std::string text = read_text_file(summary_file,
-                                          "summary.json (run servolife run "
-                                          "CONFIG --out DIR first)");
-  try {
-    in.summary = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(fmt::format("{}: not valid JSON: {}", summary_file.string(), e.what()));
-  }
-  check_summary(in.summary, summary_file);
+  in.summary = parse_summary(read_text_file(summary_file,
+                                            "summary.json (run servolife run "
+                                            "CONFIG --out DIR first)"),
+                             summary_file);
   struct stat st {};
   in.run_date = json_text(in.summary, "/timing/finished_utc", "");  // runs since 0.1.0's
   if (in.run_date.empty() && ::stat(summary_file.c_str(), &st) == 0) {
@@ -232,8 +184,51 @@ ReportInputs load_report_inputs(const std::filesystem::path& dir, std::string ge
       in.config_note = fmt::format("{} could not be loaded: {}", config_file.string(), e.what());
     }
   }
-  in.samples = read_samples_csv(dir / "samples.csv");
+  const auto samples_file = dir / "samples.csv";
+  if (!std::filesystem::exists(samples_file, ec)) {
+    in.samples_note = "DIR/samples.csv is absent (run with --samples-csv)";
+  } else if (std::ifstream csv(samples_file, std::ios::binary); !csv) {
+    in.samples_note = fmt::format("{} cannot be opened", samples_file.string());
+  } else {
+    const double n = json_number(in.summary, "/samples").value_or(0.0);
+    SamplesRead r = read_samples_csv(csv, samples_file.string(),
+                                     n > 0 && n < 1e18 ? static_cast<std::uint64_t>(n) : 0,
+                                     summary_histogram(in.summary) == nullptr);
+    in.samples = std::move(r.lives);
+    in.samples_note = std::move(r.note);
+  }
   return in;
+}
+
+nlohmann::json parse_report_json(const std::string& text, const std::filesystem::path& file) {
+  try {
+    // Nesting is bounded: serialising a value (json_text) recurses once per level.
+    return nlohmann::json::parse(text, [&](int depth, nlohmann::json::parse_event_t,
+                                           nlohmann::json&) {
+      if (depth > kMaxReportJsonDepth) {
+        throw InputError(fmt::format("{}: nested deeper than {} levels (no servolife document is)",
+                                     file.string(), kMaxReportJsonDepth));
+      }
+      return true;
+    });
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for a number beyond the doubles ("1e400").
+    throw InputError(fmt::format("{}: not valid JSON: {}", file.string(), e.what()));
+  }
+}
+
+nlohmann::json parse_summary(const std::string& text, const std::filesystem::path& file) {
+  nlohmann::json j = parse_report_json(text, file);
+  check_summary(j, file);
+  return j;
+}
+
+const nlohmann::json* summary_histogram(const nlohmann::json& s) {
+  const auto* h = json_object(s, "/life_histogram");
+  if (!h) return nullptr;
+  const auto* edges = json_array(*h, "/edges");
+  const auto* counts = json_array(*h, "/counts");
+  return edges && counts && counts->size() + 1 == edges->size() && !counts->empty() ? h : nullptr;
 }
 
 }  // namespace servolife

@@ -9,16 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/config.hpp"
+#include "engine/report_samples.hpp"
 
 namespace servolife {
-
-// Lives from DIR/samples.csv (optional extra data for the report).
-struct SampleLives {
-  std::vector<double> life;    // [flights]
-  std::vector<bool> censored;  // life beyond the horizon
-  // The sampled uncertain inputs, one column per config key (in the key's unit).
-  std::vector<std::pair<std::string, std::vector<double>>> inputs;
-};
 
 // The sensitivity studies written into the same DIR (servolife sobol/elasticity/sweep/require
 // --out DIR), each optional; read by load_study_inputs (engine/report_studies.cpp).
@@ -31,18 +24,33 @@ StudyInputs load_study_inputs(const std::filesystem::path& dir);
 
 struct ReportInputs {
   std::filesystem::path dir;
-  nlohmann::json summary;        // DIR/summary.json, checked by load_report_inputs
-  std::optional<Config> config;  // DIR/config.toml, if present and valid
-  std::string config_note;       // why `config` is empty
-  std::optional<SampleLives> samples;
+  nlohmann::json summary;              // DIR/summary.json, checked by load_report_inputs
+  std::optional<Config> config;        // DIR/config.toml, if present and valid
+  std::string config_note;             // why `config` is empty
+  std::optional<SampleLives> samples;  // DIR/samples.csv, streamed (engine/report_samples.hpp)
+  std::string samples_note;            // why `samples` is empty
   StudyInputs studies;
   std::string run_date;   // when summary.json was written (UTC)
   std::string generated;  // when the report was made (UTC, or as given)
 };
 
 // Read DIR. InputError naming the file and what is wrong when summary.json is missing, not
-// JSON, or lacks a field every report needs (life mean and B-lives, reliability, modes).
+// JSON, or lacks a field every report needs (sample count, life mean, the B-life objects,
+// reliability, modes); every field that may be null (README "summary.json") is optional.
 ReportInputs load_report_inputs(const std::filesystem::path& dir, std::string generated);
+
+// A JSON document the report reads (summary.json, a study's JSON): InputError naming `file`
+// when it is not JSON or nested deeper than kMaxReportJsonDepth.
+inline constexpr int kMaxReportJsonDepth = 64;
+nlohmann::json parse_report_json(const std::string& text, const std::filesystem::path& file);
+
+// summary.json's text parsed and checked as load_report_inputs does (`file` names it in the
+// InputError).
+nlohmann::json parse_summary(const std::string& text, const std::filesystem::path& file);
+
+// summary.json's life_histogram when it has one to draw (the report then needs no histogram
+// from samples.csv).
+const nlohmann::json* summary_histogram(const nlohmann::json& summary);
 
 // The report date: `date` if given, else SOURCE_DATE_EPOCH (seconds, reproducible builds
 // convention), else now; as "YYYY-MM-DD HH:MM UTC". InputError for a malformed epoch.

@@ -308,11 +308,11 @@ StudySection require_section(const nlohmann::json& j) {
   const auto row = [&](const char* label, const char* p) {
     const auto* o = json_object(j, p);
     if (!o) return;
-    const nlohmann::json& s = (*o)["stats"];
+    const nlohmann::json* s = json_object(*o, "/stats");  // never operator[] on a const json
     t.rows.push_back({label, format_general(json_number(*o, "/value")),
                       format_flights(json_number(*o, "/bound")),
-                      s.is_object() ? b_life_text(s, b_key.c_str()) : "—",
-                      s.is_object() ? format_flights(json_number(s, "/mean")) : "—",
+                      s ? b_life_text(*s, b_key.c_str()) : "—",
+                      s ? format_flights(json_number(*s, "/mean")) : "—",
                       json_bool(*o, "/meets", false) ? "yes" : "no"});
   };
   row("boundary value", "/at_value");
@@ -332,16 +332,20 @@ StudySection require_section(const nlohmann::json& j) {
   return sec;
 }
 
+}  // namespace
+
+nlohmann::json parse_study(const std::string& text, const std::filesystem::path& file) {
+  nlohmann::json j = parse_report_json(text, file);
+  if (!j.is_object()) throw InputError(fmt::format("{}: not a JSON object", file.string()));
+  return j;
+}
+
+namespace {
+
 std::optional<nlohmann::json> read_study(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) return std::nullopt;
-  try {
-    nlohmann::json j = nlohmann::json::parse(read_text_file(file, file.filename().string()));
-    if (!j.is_object()) throw InputError(fmt::format("{}: not a JSON object", file.string()));
-    return j;
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(fmt::format("{}: not valid JSON: {}", file.string(), e.what()));
-  }
+  return parse_study(read_text_file(file, file.filename().string()), file);
 }
 
 }  // namespace

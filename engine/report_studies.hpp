@@ -24,4 +24,7 @@ struct StudySection {
 
 std::vector<StudySection> study_sections(const StudyInputs& s);
 
+// A study document's text parsed (InputError naming `file` when it is not a JSON object).
+nlohmann::json parse_study(const std::string& text, const std::filesystem::path& file);
+
 }  // namespace servolife
