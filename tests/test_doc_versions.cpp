@@ -1,0 +1,16 @@
+// The README states the checkpoint format version: it must be the code's kCheckpointVersion
+// (engine/checkpoint.hpp). Read from README "Interrupting and resuming", the Format bullet.
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "cli_support.hpp"
+#include "engine/checkpoint.hpp"
+#include "regex_support.hpp"
+
+TEST_CASE("the README's checkpoint format version is the code's", "[docs][checkpoint]") {
+  const std::string readme = servolife::test::read_file(SERVOLIFE_SOURCE_DIR "/README.md");
+  const auto m = servolife::test::regex_find_all(readme, R"(`SVLCHKPT`, version \((\d+)\))");
+  REQUIRE(m.size() == 1);
+  CHECK(std::stoul(m[0][1]) == servolife::kCheckpointVersion);
+}
