@@ -6,6 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "engine/byte_io.hpp"
 
 namespace servolife {
@@ -173,11 +175,22 @@ void QuantileSketch::serialize(ByteWriter& w) const {
   w.put(max_);
 }
 
+namespace {
+constexpr double kMaxDecodedBins = 1e6;
+}  // namespace
+
 QuantileSketch QuantileSketch::deserialize(ByteReader& r) {
   SketchSettings s;
   s.lower = r.get<double>();
   s.upper = r.get<double>();
   s.relative_width = r.get<double>();
+  // Bounded before the bins are allocated: settings of up to 1e8 bins (1.6 GB) are valid in
+  // the constructor, but no servolife run has more than ~2·10^4 (the default settings).
+  if (const double k = std::ceil(std::log(s.upper / s.lower) / std::log1p(s.relative_width));
+      k > kMaxDecodedBins) {
+    throw DecodeError(fmt::format("sketch settings need {:.3g} bins, at most {:.0f} are read", k,
+                                  kMaxDecodedBins));
+  }
   QuantileSketch q = [&] {
     try {
       return QuantileSketch(s);

@@ -5,9 +5,11 @@
 #          -fno-sanitize-recover: the whole test suite except the tests labelled "long"
 #          (tests/CMakeLists.txt)
 #   tsan   ThreadSanitizer on the tests that run oneTBB threads (pipeline, Monte Carlo, CLI)
-#   fuzz   libFuzzer on config loading (tests/fuzz/fuzz_config.cpp) with its seed corpus,
-#          FUZZ_SECONDS (default 60) seconds, ASan+UBSan (built in build-asan with the asan
-#          variant's libraries); with all three it runs beside tsan (run_all below)
+#   fuzz   libFuzzer on config loading, the report's inputs (summary.json, samples.csv, the
+#          study documents) and checkpoint reading (tests/fuzz/fuzz_*.cpp), each from its seed
+#          corpus, FUZZ_SECONDS (default 120) seconds in all (fuzz_targets below), ASan+UBSan
+#          (built in build-asan with the asan variant's libraries); with all three it runs
+#          beside tsan (run_tsan_beside_fuzz below)
 # Usage: scripts/ci-variants.sh [asan] [tsan] [fuzz]   (default: all three)
 # Environment: JOBS (default nproc), FUZZ_SECONDS.
 # Needs clang-14 and libclang-rt-14-dev (scripts/bootstrap.sh variants installs them).
@@ -15,7 +17,7 @@ set -euo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 jobs=${JOBS:-$(nproc)}
-fuzz_seconds=${FUZZ_SECONDS:-60}
+fuzz_seconds=${FUZZ_SECONDS:-120}
 variants=("$@")
 if ((${#variants[@]} == 0)); then variants=(asan tsan fuzz); fi
 # Warnings are errors in the GCC Release build (scripts/bootstrap.sh test); clang warns about
@@ -83,17 +85,36 @@ run_tsan_program() {  # run_tsan_program BUILD_DIR TEST
     "$1/tests/$2")
 }
 
+# The fuzz targets (tests/fuzz/) and their shares of FUZZ_SECONDS (twelfths): config loading
+# the most, then the report's summary.json, samples.csv and study documents, then the
+# checkpoint reader (the smallest input language).
+fuzz_targets=(config:4 report:3 samples_csv:2 study:2 checkpoint:1)
+
 run_fuzz() {
   local dir=$root/build-asan
-  timed "fuzz configure+build" build_asan --target fuzz_config
-  # New inputs go to a scratch directory; the committed corpus is read only.
-  local scratch
+  local names=() entry
+  for entry in "${fuzz_targets[@]}"; do names+=("fuzz_${entry%%:*}"); done
+  timed "fuzz configure+build" build_asan --target "${names[@]}"
+  # New inputs go to a scratch directory; the committed corpora are read only.
+  local scratch status=0
   scratch=$(mktemp -d)
   trap 'rm -rf "$scratch"' RETURN
-  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    timed "fuzz ${fuzz_seconds} s" "$dir/tests/fuzz/fuzz_config" -max_total_time="$fuzz_seconds" \
-    -timeout=10 -rss_limit_mb=1024 -max_len=16384 -print_final_stats=1 \
-    -artifact_prefix="$scratch/" "$scratch" "$root/tests/fuzz/corpus"
+  for entry in "${fuzz_targets[@]}"; do
+    local name=${entry%%:*} share=${entry##*:}
+    local seconds=$((fuzz_seconds * share / 12)) corpus=$root/tests/fuzz/corpus_$name
+    ((seconds >= 5)) || seconds=5
+    [[ $name == config ]] && corpus=$root/tests/fuzz/corpus
+    mkdir -p "$scratch/$name"
+    ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+      timed "fuzz_$name ${seconds} s" "$dir/tests/fuzz/fuzz_$name" -max_total_time="$seconds" \
+      -timeout=10 -rss_limit_mb=1024 -max_len=65536 -print_final_stats=1 \
+      -artifact_prefix="$scratch/$name-" "$scratch/$name" "$corpus" || status=1
+  done
+  if ((status != 0)); then
+    echo "ci-variants: a fuzz target failed; its input is in $scratch (kept)" >&2
+    trap - RETURN
+  fi
+  return "$status"
 }
 
 # tsan and fuzz together (the default, and CI): libFuzzer is one process, so its FUZZ_SECONDS
@@ -107,7 +128,7 @@ run_tsan_beside_fuzz() {
   local fuzz=$!
   local status=0
   run_tsan || status=1
-  if wait "$fuzz"; then tail -n 12 "$log"; else
+  if wait "$fuzz"; then grep -E "ci-variants:|stat::number_of_executed_units|Done [0-9]+ runs" "$log" || true; else
     cat "$log" >&2
     echo "ci-variants: fuzz failed (log above)" >&2
     status=1
