@@ -45,7 +45,7 @@ std::vector<AnalyticInput> read_linear_inputs(const TableReader& t) {
     try {
       in.distribution = make_distribution(kind, params);
     } catch (const std::invalid_argument& e) {
-      p.fail("dist", e.what());
+      p.fail(key_quoted_in(e.what(), p.keys(), "dist"), e.what());
     }
     out.push_back(std::move(in));
   }

@@ -31,8 +31,9 @@ std::uint64_t parse_whole_option(std::string_view option, const std::string& tex
       return fail("is not a whole number");
     }
     if (d != std::floor(d)) return fail("is not a whole number");
-    // Compare in double first: a value beyond 2^64 must not be cast.
-    if (d < static_cast<double>(lo) || d > static_cast<double>(hi)) return fail("is out of range");
+    // Compare in double first: a value at or beyond 2^64 must not be cast (double(UINT64_MAX)
+    // rounds up to 2^64 itself).
+    if (d < static_cast<double>(lo) || !(d < 0x1p64)) return fail("is out of range");
     value = static_cast<std::uint64_t>(d);
   }
   if (value < lo || value > hi) return fail("is out of range");

@@ -15,6 +15,7 @@
 #include "engine/run_setup.hpp"
 #include "engine/sobol.hpp"
 #include "engine/study_output.hpp"
+#include "engine/toml_limits.hpp"
 #include "engine/version.hpp"
 
 namespace servolife {
@@ -51,7 +52,7 @@ struct SobolTarget {
 
 SobolTarget make_target(const SobolOptions& o, SobolSettings& s) {
   SobolTarget t;
-  const std::string text = read_text_file(o.config, "config file");
+  const std::string text = read_config_file(o.config);
   t.analytic = read_analytic_config(text, o.config);
   if (t.analytic) {
     const AnalyticConfig& a = *t.analytic;

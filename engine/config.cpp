@@ -5,6 +5,7 @@
 #include "engine/input_error.hpp"
 #include "engine/output.hpp"
 #include "engine/sha256.hpp"
+#include "engine/toml_limits.hpp"
 #include "engine/toml_reader.hpp"
 #include "engine/uncertain_inputs.hpp"
 
@@ -34,7 +35,7 @@ Config read_config_document(const std::shared_ptr<TomlDocument>& doc) {
 }
 
 Config load_config(const std::filesystem::path& file) {
-  return load_config_string(read_text_file(file, "config file"), file.string());
+  return load_config_string(read_config_file(file), file.string());
 }
 
 Config load_config_string(std::string_view text, const std::string& name) {
@@ -45,7 +46,7 @@ Config load_config_string(std::string_view text, const std::string& name) {
 }
 
 Config load_config_recording(const std::filesystem::path& file, std::vector<KeyDoc>* keys) {
-  const std::string text = read_text_file(file, "config file");
+  const std::string text = read_config_file(file);
   const auto doc = parse_toml_string(text, file.string());
   Config c = read_config_document(doc);  // the read path of load_config
   c.sha256 = sha256_hex(text);

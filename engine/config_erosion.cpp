@@ -143,8 +143,7 @@ ErosionParams read_erosion(const TableReader& t) {
   p.C = t.number("C", "(kg/kg)/(m/s)^b", Range::positive());
   p.velocity_exponent = t.number("b", "-", Range::open(0.0, 10.0));
   p.f_alpha = read_angle_function(t);
-  p.max_rebounds =
-      static_cast<int>(t.integer("max_rebounds", Range::closed(0.0, 20.0), "rebounds"));
+  p.max_rebounds = t.integer<int>("max_rebounds", Range::closed(0.0, 20.0), "rebounds");
   read_jet(t.table("jet"), p);
   read_geometry(t.table("geometry"), p);
   read_particles(t.table("particles"), p);

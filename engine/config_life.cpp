@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "distributions/cleanliness.hpp"
+#include "engine/toml_limits.hpp"
 #include "engine/toml_reader.hpp"
 
 namespace servolife {
@@ -16,7 +17,7 @@ int read_class(const TableReader& t, std::string_view key) {
   const std::string text =
       t.is_text(key) ? t.text(key) : std::to_string(t.integer(key, Range::closed(0, kGjbMaxCode)));
   const auto c = parse_gjb_class(text);
-  if (!c) t.fail(key, fmt::format("\"{}\" is not a class; allowed: {}", text, kAllowed));
+  if (!c) t.fail(key, fmt::format("{} is not a class; allowed: {}", quoted_text(text), kAllowed));
   return c->code;
 }
 
@@ -72,12 +73,11 @@ TrajectoryParams read_trajectory(const TableReader& t) {
     t.fail("max_class", fmt::format("max_class {} is below start_class {}", class_name(p.max_class),
                                     class_name(p.start_class)));
   }
-  p.reset_every =
-      static_cast<int>(t.integer_or("reset_every_intervals", 0, Range::at_least(0), "intervals"));
+  p.reset_every = t.integer_or<int>("reset_every_intervals", 0, Range::at_least(0), "intervals");
   p.reset_class = t.has("reset_class") ? read_class(t, "reset_class") : p.start_class;
   if (kind == "progressive") {
     p.kind = TrajectoryKind::progressive;
-    p.step = static_cast<int>(t.integer_or("step", 1, Range::closed(0, 14), "classes"));
+    p.step = t.integer_or<int>("step", 1, Range::closed(0, 14), "classes");
   } else {
     p.kind = TrajectoryKind::markov;
     p.p_up = t.number("p_up", "-", Range::closed(0.0, 1.0));

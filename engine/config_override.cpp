@@ -1,5 +1,6 @@
 #include "engine/config_override.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
@@ -7,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "engine/input_error.hpp"
+#include "engine/toml_limits.hpp"
 #include "engine/toml_reader.hpp"
 #include "engine/uncertain_inputs.hpp"
 
@@ -21,6 +23,15 @@ struct PathStep {
 };
 
 std::vector<PathStep> split_path(std::string_view path) {
+  // The config's own limits: an override may not build a deeper table than a file could.
+  const auto parts = 1 + std::count(path.begin(), path.end(), '.');
+  constexpr std::size_t kMaxPathChars = 256;
+  if (parts > kMaxConfigDepth || path.size() > kMaxPathChars) {
+    throw InputError(
+        fmt::format("path {} has {} keys and {} characters; at most {} keys and {} "
+                    "characters allowed",
+                    quoted_text(path), parts, path.size(), kMaxConfigDepth, kMaxPathChars));
+  }
   std::vector<PathStep> steps;
   std::size_t start = 0;
   while (start <= path.size()) {
@@ -128,7 +139,7 @@ Config apply_overrides(const Config& base, std::span<const ConfigOverride> overr
   const auto doc = parse_base(base);
   std::string prefix;
   for (const ConfigOverride& o : overrides) {
-    prefix += fmt::format("{}{} = {}", prefix.empty() ? "" : ", ", o.path, o.value);
+    prefix += fmt::format("{}{} = {}", prefix.empty() ? "" : ", ", bounded_text(o.path), o.value);
     if (!std::isfinite(o.value)) {
       throw InputError(fmt::format("{}: the value must be a finite number", prefix));
     }

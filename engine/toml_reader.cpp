@@ -1,12 +1,14 @@
 #include "engine/toml_reader.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <sstream>
 
 #include <fmt/format.h>
 
 #include "engine/input_error.hpp"
+#include "engine/toml_limits.hpp"
 
 namespace servolife {
 
@@ -44,16 +46,51 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 
 namespace {
 
+bool bare_key(std::string_view k) {
+  if (k.empty()) return false;
+  return std::all_of(k.begin(), k.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '-';
+  });
+}
+
+// Key names are bare: a quoted "a.b" (or "a[0]") would alias the path a.b in the consumed-key
+// bookkeeping and slip past the unknown-key check.
+void check_key_names(const std::string& file, const toml::table& table, const std::string& at) {
+  for (const auto& [k, v] : table) {
+    if (!bare_key(k.str())) {
+      const auto& b = k.source().begin.line != 0 ? k.source().begin : v.source().begin;
+      throw InputError(fmt::format(
+          "{}:{}:{}: key {} in {}: a key name may hold only ASCII letters, digits, '_' and '-' "
+          "(a quoted \"a.b\" is one key named a.b, not the key b of table a)",
+          file, b.line, b.column, quoted_text(k.str()),
+          at.empty() ? "the top level" : "[" + at + "]"));
+    }
+    const std::string full = at.empty() ? std::string(k.str()) : at + "." + std::string(k.str());
+    if (const auto* t = v.as_table()) {
+      check_key_names(file, *t, full);
+    } else if (const auto* arr = v.as_array()) {
+      for (std::size_t i = 0; i < arr->size(); ++i) {
+        if (const auto* e = arr->get(i)->as_table()) {
+          check_key_names(file, *e, fmt::format("{}[{}]", full, i));
+        }
+      }
+    }
+  }
+}
+
 std::shared_ptr<TomlDocument> make_document(std::string_view text, const std::string& name) {
+  check_config_text(text, name);  // size and nesting, before toml++ recurses into them
   auto doc = std::make_shared<TomlDocument>();
   doc->file = name;
   try {
     doc->root = toml::parse(text, name);
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
-    throw InputError(
-        fmt::format("{}:{}:{}: TOML syntax error: {}", name, b.line, b.column, e.description()));
+    throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", name, b.line, b.column,
+                                 bounded_text(e.description(), 4 * kMaxQuotedChars)));
   }
+  check_key_names(name, doc->root, "");
   return doc;
 }
 
@@ -83,7 +120,7 @@ std::string type_name(const toml::node& n) {
 std::string value_text(const toml::node& n) {
   std::ostringstream os;
   if (n.is_string()) {
-    os << '"' << n.as_string()->get() << '"';
+    os << quoted_text(n.as_string()->get());
   } else if (n.is_table()) {
     os << "{...}";
   } else if (n.is_array()) {
@@ -201,7 +238,44 @@ std::string TableReader::line_of(std::string_view key) const {
 }
 
 void TableReader::fail(std::string_view key, std::string_view message) const {
-  throw InputError(fmt::format("{}: key '{}': {}", line_of(key), path(key), message));
+  // A key that is absent may be misspelt (a cross-field rule on a defaulted key fails first).
+  const std::string hint =
+      !key.empty() && table_->get(key) == nullptr ? misspelling_hint(key) : std::string();
+  throw InputError(fmt::format("{}: key '{}': {}{}", line_of(key), path(key), message, hint));
+}
+
+// A present key of this table that no reader asked for yet and that is close to the missing
+// `key` is likely its misspelling: named here, as reject_unused would only run afterwards.
+// Within a quarter of the key's length in edits (at least one); a key under 6 characters only
+// by one inserted or deleted character or by case (one substitution turns Kt into Km, which
+// is a real key that may simply not be read yet).
+std::string TableReader::misspelling_hint(std::string_view key) const {
+  const auto fold = [](std::string_view s) {
+    std::string out(s);
+    for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return out;
+  };
+  const std::size_t max_edits = std::max<std::size_t>(1, key.size() / 4);
+  const toml::key* best = nullptr;
+  const toml::node* best_node = nullptr;
+  std::size_t best_d = max_edits + 1;
+  for (const auto& [k, v] : *table_) {
+    const std::string_view name = k.str();
+    if (doc_->requested.count(path(name))) continue;
+    const std::size_t len_diff =
+        name.size() > key.size() ? name.size() - key.size() : key.size() - name.size();
+    if (len_diff > max_edits) continue;
+    std::size_t d = fold(name) == fold(key) ? 0 : edit_distance(name, key);
+    if (key.size() < 6 && d > 0 && len_diff != 1) continue;
+    if (d < best_d) {
+      best_d = d;
+      best = &k;
+      best_node = &v;
+    }
+  }
+  if (best == nullptr) return {};
+  return fmt::format("; found unknown key '{}' at {}:{}: did you mean '{}'?",
+                     bounded_text(best->str()), doc_->file, best_node->source().begin.line, key);
 }
 
 const toml::node& TableReader::require(std::string_view key) const {
@@ -212,19 +286,7 @@ const toml::node& TableReader::require(std::string_view key) const {
     const std::string at = prefix_.empty() ? doc_->file : line_of({});
     std::string msg =
         fmt::format("{}: missing required key '{}' in {}", at, path(key), where_table);
-    // A present key that no reader asked for yet and that is close to the missing one is
-    // likely its misspelling: name it here, as reject_unused would only run afterwards. Short
-    // keys (Kt, Ka, Km) are too close to each other to guess.
-    const std::size_t max_edits = key.size() < 6 ? 0 : key.size() / 4;
-    for (const auto& [k, v] : *table_) {
-      if (max_edits == 0) break;
-      if (doc_->requested.count(path(k.str())) || edit_distance(k.str(), key) > max_edits) {
-        continue;
-      }
-      msg += fmt::format("; {}:{} has unknown key '{}' (did you mean '{}'?)", doc_->file,
-                         v.source().begin.line, k.str(), key);
-      break;
-    }
+    msg += misspelling_hint(key);
     throw InputError(msg);
   }
   return *n;
@@ -270,29 +332,60 @@ double TableReader::number_or(std::string_view key, double fallback, std::string
   return has(key) ? number(key, unit, range) : fallback;
 }
 
-std::int64_t TableReader::integer(std::string_view key, Range range, std::string_view unit) const {
+namespace {
+
+// `range` narrowed to a target type's [tmin, tmax] where the type is narrower than int64.
+Range narrowed(Range range, std::int64_t tmin, std::int64_t tmax) {
+  if (tmin != std::numeric_limits<std::int64_t>::min() && range.lo <= static_cast<double>(tmin)) {
+    range.lo = static_cast<double>(tmin);
+    range.lo_open = false;
+  }
+  if (tmax != std::numeric_limits<std::int64_t>::max() && range.hi >= static_cast<double>(tmax)) {
+    range.hi = static_cast<double>(tmax);
+    range.hi_open = false;
+  }
+  return range;
+}
+
+// Exact membership of an int64 (long double holds every int64 and every double exactly).
+bool contains_exactly(const Range& r, std::int64_t v, std::int64_t tmin, std::int64_t tmax) {
+  if (v < tmin || v > tmax) return false;
+  const auto x = static_cast<long double>(v);
+  const auto lo = static_cast<long double>(r.lo);
+  const auto hi = static_cast<long double>(r.hi);
+  return (r.lo_open ? x > lo : x >= lo) && (r.hi_open ? x < hi : x <= hi);
+}
+
+}  // namespace
+
+std::int64_t TableReader::integer_in(std::string_view key, Range range, std::string_view unit,
+                                     std::int64_t tmin, std::int64_t tmax) const {
+  const Range allowed = narrowed(range, tmin, tmax);
   const RecordScope scope(*doc_);
-  if (scope.outer()) record(key, key_doc("integer", unit, range.describe(), true));
+  if (scope.outer()) record(key, key_doc("integer", unit, allowed.describe(), true));
   const toml::node& n = require(key);
   const auto* i = n.as_integer();
   if (i == nullptr) {
     fail(key, fmt::format("expected an integer, got {} {}", type_name(n), value_text(n)));
   }
   const auto v = i->get();
-  if (!range.contains(static_cast<double>(v))) {
-    fail(key, fmt::format("value {} is out of range; allowed: {}", v, range.describe()));
+  if (!contains_exactly(allowed, v, tmin, tmax)) {
+    fail(key, fmt::format("value {}{} is out of range; allowed: {}", v,
+                          unit.empty() ? "" : fmt::format(" {}", unit), allowed.describe()));
   }
   mark(key);
   return v;
 }
 
-std::int64_t TableReader::integer_or(std::string_view key, std::int64_t fallback, Range range,
-                                     std::string_view unit) const {
+std::int64_t TableReader::integer_in_or(std::string_view key, std::int64_t fallback, Range range,
+                                        std::string_view unit, std::int64_t tmin,
+                                        std::int64_t tmax) const {
   const RecordScope scope(*doc_);
   if (scope.outer()) {
-    record(key, key_doc("integer", unit, range.describe(), false, fmt::format("{}", fallback)));
+    record(key, key_doc("integer", unit, narrowed(range, tmin, tmax).describe(), false,
+                        fmt::format("{}", fallback)));
   }
-  return has(key) ? integer(key, range, unit) : fallback;
+  return has(key) ? integer_in(key, range, unit, tmin, tmax) : fallback;
 }
 
 std::string TableReader::text(std::string_view key,
@@ -308,7 +401,8 @@ std::string TableReader::text(std::string_view key,
   }
   const std::string v = s->get();
   if (allowed.size() && std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
-    fail(key, fmt::format("value \"{}\" is not allowed; allowed: {}", v, join_allowed(allowed)));
+    fail(key, fmt::format("value {} is not allowed; allowed: {}", quoted_text(v),
+                          join_allowed(allowed)));
   }
   mark(key);
   return v;
@@ -406,6 +500,14 @@ std::vector<TableReader> TableReader::array_of_tables(std::string_view key) cons
   return out;
 }
 
+std::string key_quoted_in(std::string_view message, const std::vector<std::string>& keys,
+                          std::string_view fallback) {
+  for (const std::string& k : keys) {
+    if (message.find("'" + k + "'") != std::string_view::npos) return k;
+  }
+  return std::string(fallback);
+}
+
 std::vector<std::string> TableReader::keys() const {
   std::vector<std::string> out;
   for (const auto& [k, v] : *table_) out.emplace_back(k.str());
@@ -427,6 +529,9 @@ void check_table(const TomlDocument& doc, const toml::table& table, const std::s
         const std::string parent = dot == std::string::npos ? "" : r.substr(0, dot);
         const std::string leaf = dot == std::string::npos ? r : r.substr(dot + 1);
         if (parent != prefix) continue;
+        const std::size_t a = leaf.size();
+        const std::size_t b = k.str().size();
+        if ((a > b ? a - b : b - a) >= best_d) continue;  // at least that many edits
         const auto d = edit_distance(leaf, k.str());
         if (d < best_d) {
           best_d = d;
@@ -434,7 +539,8 @@ void check_table(const TomlDocument& doc, const toml::table& table, const std::s
         }
       }
       const auto& b = v.source().begin;
-      std::string msg = fmt::format("{}:{}:{}: unknown key '{}'", doc.file, b.line, b.column, full);
+      std::string msg =
+          fmt::format("{}:{}:{}: unknown key '{}'", doc.file, b.line, b.column, bounded_text(full));
       if (!best.empty()) msg += fmt::format(" (did you mean '{}'?)", best);
       throw InputError(msg);
     }

@@ -10,6 +10,7 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include <toml++/toml.h>
@@ -77,8 +78,13 @@ class TableReader {
 
   // Required values. `unit` is the unit the value is given in (documentation and messages).
   double number(std::string_view key, std::string_view unit, Range range = Range::any()) const;
-  std::int64_t integer(std::string_view key, Range range = Range::any(),
-                       std::string_view unit = {}) const;
+  // Integers are checked against `range` and the limits of T exactly, before any conversion
+  // (4294967297 is refused for an int, not wrapped to 1); the message and the key docs show
+  // the range narrowed to T.
+  template <class T = std::int64_t>
+  T integer(std::string_view key, Range range = Range::any(), std::string_view unit = {}) const {
+    return static_cast<T>(integer_in(key, range, unit, limits<T>::lo, limits<T>::hi));
+  }
   std::string text(std::string_view key,
                    std::initializer_list<std::string_view> allowed = {}) const;
   bool boolean(std::string_view key) const;
@@ -88,8 +94,12 @@ class TableReader {
   // Optional values with a fallback.
   double number_or(std::string_view key, double fallback, std::string_view unit,
                    Range range = Range::any()) const;
-  std::int64_t integer_or(std::string_view key, std::int64_t fallback, Range range = Range::any(),
-                          std::string_view unit = {}) const;
+  template <class T = std::int64_t>
+  T integer_or(std::string_view key, std::type_identity_t<T> fallback, Range range = Range::any(),
+               std::string_view unit = {}) const {
+    return static_cast<T>(integer_in_or(key, static_cast<std::int64_t>(fallback), range, unit,
+                                        limits<T>::lo, limits<T>::hi));
+  }
   std::string text_or(std::string_view key, std::string_view fallback,
                       std::initializer_list<std::string_view> allowed = {}) const;
   bool boolean_or(std::string_view key, bool fallback) const;
@@ -113,6 +123,23 @@ class TableReader {
   void reject_unused() const;
 
  private:
+  // The values of T a TOML integer (int64) can hold.
+  template <class T>
+  struct limits {
+    static_assert(std::is_integral_v<T> && sizeof(T) <= 8);
+    static constexpr std::int64_t lo =
+        std::is_signed_v<T> ? static_cast<std::int64_t>(std::numeric_limits<T>::min()) : 0;
+    static constexpr std::int64_t hi =
+        static_cast<std::uint64_t>(std::numeric_limits<T>::max()) >
+                static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())
+            ? std::numeric_limits<std::int64_t>::max()
+            : static_cast<std::int64_t>(std::numeric_limits<T>::max());
+  };
+  std::int64_t integer_in(std::string_view key, Range range, std::string_view unit,
+                          std::int64_t tmin, std::int64_t tmax) const;
+  std::int64_t integer_in_or(std::string_view key, std::int64_t fallback, Range range,
+                             std::string_view unit, std::int64_t tmin, std::int64_t tmax) const;
+  std::string misspelling_hint(std::string_view key) const;
   TableReader(std::shared_ptr<TomlDocument> doc, const toml::table* table, std::string prefix,
               toml::source_region region);
   const toml::node* find(std::string_view key) const;
@@ -126,6 +153,11 @@ class TableReader {
   std::string prefix_;
   toml::source_region region_;
 };
+
+// The key of `keys` that `message` quotes ('key'), else `fallback`: an error found after the
+// keys were read (a distribution's "unknown parameter 'upperq'") is reported at that key.
+std::string key_quoted_in(std::string_view message, const std::vector<std::string>& keys,
+                          std::string_view fallback);
 
 // Levenshtein distance, for "did you mean".
 std::size_t edit_distance(std::string_view a, std::string_view b);

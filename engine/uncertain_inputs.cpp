@@ -7,6 +7,7 @@
 
 #include "engine/config_monte_carlo.hpp"
 #include "engine/input_error.hpp"
+#include "engine/toml_limits.hpp"
 #include "engine/units.hpp"
 
 namespace servolife {
@@ -135,6 +136,7 @@ std::vector<UncertainInput> resolve_uncertain_inputs(const std::vector<Uncertain
       std::string best;
       std::size_t best_d = 6;
       for (const auto& d : input_definitions()) {
+        if (p.path.size() > d.path.size() + best_d) continue;  // at least best_d edits
         const std::size_t dist = edit_distance(d.path, p.path);
         if (dist < best_d) {
           best_d = dist;
@@ -142,9 +144,10 @@ std::vector<UncertainInput> resolve_uncertain_inputs(const std::vector<Uncertain
         }
       }
       throw InputError(fmt::format(
-          "{}: key 'uncertainty.parameter.path': \"{}\" is not an input that can be uncertain{}; "
+          "{}: key 'uncertainty.parameter.path': {} is not an input that can be uncertain{}; "
           "see the README's list of uncertain inputs",
-          p.where, p.path, best.empty() ? "" : fmt::format(" (did you mean \"{}\"?)", best)));
+          p.where, quoted_text(p.path),
+          best.empty() ? "" : fmt::format(" (did you mean \"{}\"?)", best)));
     }
     const auto [lo, hi] = support(p.distribution);
     // An unbounded support is fine where the key's range is unbounded on that side too, and a

@@ -2,7 +2,10 @@
 // one defect each) and absurd command-line values: every case must exit with code 2 (bad
 // input), print a message containing every "# expect:" fragment of its header (file:line where
 // the parser knows it, the key path, the value, what is allowed), and write nothing to --out.
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -11,11 +14,11 @@
 #include <catch2/catch.hpp>
 
 #include "cli_support.hpp"
+#include "cli_timeout.hpp"
 
 namespace fs = std::filesystem;
 using servolife::test::kBaseline;
 using servolife::test::kSource;
-using servolife::test::run;
 using servolife::test::temp_path;
 
 namespace {
@@ -72,11 +75,12 @@ bool nothing_written(const fs::path& dir) {
 
 void check_rejected(const std::string& args, const std::vector<std::string>& expects,
                     const fs::path& out_dir) {
-  const auto r = run(args);
-  INFO("servolife " << args << "\nstderr: " << r.err);
+  const auto r = servolife::test::run_limited(args);  // 30 s: a FIFO once blocked forever
+  INFO("servolife " << args << "\nexit " << r.exit_code << "\nstderr: " << r.err);
   CHECK(r.exit_code == 2);
   for (const auto& e : expects) CHECK_THAT(r.err, Catch::Contains(e));
   CHECK_THAT(r.err, !Catch::Contains("internal error"));
+  CHECK(r.err.size() < 2000);  // one line: a quoted value or key is cut to a bounded prefix
   CHECK(nothing_written(out_dir));
   CHECK(r.out.empty());
 }
@@ -142,4 +146,55 @@ TEST_CASE("absurd command-line values are rejected with what is allowed") {
     check_rejected(c.args + (has_out ? " --out " + shell_quoted(out.string()) : ""), c.expects,
                    out);
   }
+}
+
+// Inputs too big, too deep or not files at all are made here, not kept in the corpus: FIFOs,
+// directories and devices cannot be committed, and the huge ones would weigh megabytes.
+TEST_CASE("special, huge and deeply nested config files are refused by run, life and step") {
+  const fs::path dir = temp_path("special_configs");
+  fs::remove_all(dir);
+  fs::create_directories(dir / "a_directory.toml");
+  REQUIRE(::mkfifo((dir / "a_fifo.toml").c_str(), 0600) == 0);
+  const auto write = [&dir](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name, std::ios::binary) << text;
+    return (dir / name).string();
+  };
+  std::string dotted = "a";
+  for (int i = 0; i < 50000; ++i) dotted += ".a";
+  std::string header = "[a";
+  for (int i = 0; i < 100000; ++i) header += ".a";
+  const std::string baseline = servolife::test::read_file(kBaseline);
+  struct Special {
+    std::string file;
+    std::vector<std::string> expects;
+  };
+  const std::vector<Special> cases = {
+      {(dir / "a_directory.toml").string(), {"a_directory.toml: is a directory", "regular file"}},
+      {(dir / "a_fifo.toml").string(), {"a_fifo.toml: is a FIFO", "regular file"}},
+      {"/dev/zero", {"/dev/zero: is a character device", "at most 1048576 bytes"}},
+      {write("nest_dotted_key_50k.toml", dotted + " = 1\n"),
+       {"nest_dotted_key_50k.toml:1: ", "at most 32 levels allowed"}},
+      {write("nest_table_header_100k.toml", header + "]\n"),
+       {"nest_table_header_100k.toml:1: ", "at most 32 levels allowed"}},
+      {write("nest_array_100k.toml", "x = " + std::string(100000, '[') + "\n"),
+       {"nest_array_100k.toml:1: ", "at most 32 levels allowed"}},
+      {write("huge_file.toml", baseline + "# " + std::string(50u << 20, 'x') + "\n"),
+       {"huge_file.toml: the config is", "at most 1048576 bytes (1 MiB) allowed"}},
+      {write("huge_string_value.toml", servolife::test::read_file(kBaseline).replace(
+                                           baseline.find("standard = \"GJB420B\""), 20,
+                                           "standard = \"" + std::string(1000000, 'S') + "\"")),
+       {"huge_string_value.toml:", "contamination.standard", "... (1000000 bytes)\""}},
+  };
+  for (const auto& c : cases) {
+    const fs::path out = dir / "out";
+    const std::string quoted = shell_quoted(c.file);
+    const auto started = std::chrono::steady_clock::now();
+    check_rejected("run " + quoted + " --samples 100 --out " + shell_quoted(out.string()),
+                   c.expects, out);
+    check_rejected("life " + quoted, c.expects, out);
+    check_rejected("step " + quoted, c.expects, out);
+    // A FIFO once blocked forever and /dev/zero grew to gigabytes: refused at once.
+    CHECK(std::chrono::steady_clock::now() - started < std::chrono::seconds(30));
+  }
+  fs::remove_all(dir);
 }

@@ -241,7 +241,7 @@ CASES = [
       "fixed, normal, lognormal, uniform, triangular, truncated_normal, weibull"]),
     ("dist_unknown_parameter", "u", "a parameter the distribution does not take",
      [("lower = 800.0\nupper = 1200.0", "lower = 800.0\nupper = 1200.0\nmean = 1000.0")],
-     ["{file}:", "uncertainty.parameter[13].dist", "unknown parameter 'mean'",
+     ["{file}:{line@\\nmean = 1000.0}", "uncertainty.parameter[13].mean", "unknown parameter 'mean'",
       "allowed: lower, upper"]),
     ("dist_missing_parameter", "u", "a uniform without its upper bound",
      [("lower = 140.0\nupper = 190.0", "lower = 140.0")],
@@ -316,6 +316,46 @@ CASES = [
     ("unknown_top_level_key", "b", "an unknown key at the top level",
      [("[valve.torque_motor]\n", "version = 2\n\n[valve.torque_motor]\n")],
      ["{file}:{line}", "unknown key 'version'"]),
+    # --- the reading mechanism (issue 25) -----------------------------------------------------
+    ("integer_beyond_int", "b", "an integer key beyond its type (2^32 + 1 once wrapped to 1)",
+     [("max_class = 8 ", "max_class = 8\nreset_every_intervals = 4294967297 ")],
+     ["{file}:{line@reset_every}", "life.trajectory.reset_every_intervals", "value 4294967297",
+      "allowed: [0, 2147483647]"]),
+    ("integer_beyond_int64", "u", "an integer beyond 64 bits",
+     [("samples = 20000 ", "samples = 92233720368547758070 ")],
+     ["{file}:{line}", "TOML syntax error"]),
+    ("quoted_dotted_key", "b", "a quoted dotted key aliasing a real key's path",
+     [("[valve.torque_motor]\n", '[valve]\n"jet_amplifier.kp" = 1.0\n\n[valve.torque_motor]\n')],
+     ["{file}:{line@\"jet}", 'key "jet_amplifier.kp" in [valve]', "only ASCII letters"]),
+    ("quoted_index_key", "b", "a quoted key that looks like an array element",
+     [("duration_min = 5.0\ncommanded = true", 'duration_min = 5.0\n"commanded[0]" = true')],
+     ["{file}:{line@\"commanded}", 'key "commanded[0]" in [mission.phase[0]]']),
+    ("misspelt_short_required_key", "b", "a short required key misspelt (kc as kcx)",
+     [("kc = 1.1e-13 ", "kcx = 1.1e-13 ")],
+     ["{file}:{line@[valve.linear]}", "missing required key 'valve.linear.kc'",
+      "found unknown key 'kcx' at ", "{file}:{line}: did you mean 'kc'?"]),
+    ("misspelt_key_case", "b", "a required key in the wrong case",
+     [("Ja = 4.0e-7 ", "JA = 4.0e-7 ")],
+     ["missing required key 'valve.torque_motor.Ja'",
+      "found unknown key 'JA' at ", "{file}:{line}: did you mean 'Ja'?"]),
+    ("nest_dotted_key_40", "b", "a dotted key 40 levels deep",
+     [("[demand]\n", "[demand]\n" + ".".join(["a"] * 40) + " = 1\n")],
+     ["{file}:{line@a.a}", "nested 33 deep here; at most 32 levels allowed"]),
+    ("nest_table_header_40", "b", "a table header 40 levels deep",
+     [("[demand]\n", "[" + ".".join(["a"] * 40) + "]\n\n[demand]\n")],
+     ["{file}:{line}", "at most 32 levels allowed"]),
+    ("nest_arrays_40", "b", "arrays nested 40 deep",
+     [("Ff2 = 1.0 ", "Ff2 = " + "[" * 40 + "1.0" + "]" * 40 + " ")],
+     ["{file}:{line}", "at most 32 levels allowed"]),
+    ("nest_inline_tables_40", "b", "inline tables nested 40 deep",
+     [("Ff2 = 1.0 ", "Ff2 = " + "{ a = " * 40 + "1" + " }" * 40 + " ")],
+     ["{file}:{line}", "at most 32 levels allowed"]),
+    ("invalid_utf8_in_string", "b", "invalid UTF-8 inside a string value",
+     [('standard = "GJB420B"', 'standard = "GJB\udcff420B"')],
+     ["{file}:{line}", "TOML syntax error"]),
+    ("control_chars_in_value", "b", "a string value with escaped control characters",
+     [('standard = "GJB420B"', 'standard = "GJB\\u0007\\n420B"')],
+     ["{file}:{line}", "contamination.standard", '"GJB\\x07\\n420B"']),
     # --- syntax ------------------------------------------------------------------------------
     ("syntax_unclosed_table", "b", "an unclosed table header",
      [("[valve.jet_amplifier]\n", "[valve.jet_amplifier\n")],
@@ -372,7 +412,9 @@ def write_case(name, base_key, description, edits, expects):
 
     expects = [re.sub(r"\{line@([^}]*)\}", line_of, e) for e in expects]
     expects = [e.replace("{line}", str(line)).replace("{file}", fname) for e in expects]
-    (OUT / fname).write_text(header(name, base, description, expects) + text)
+    # surrogateescape: a \udcXX in a case is the raw byte 0xXX (invalid UTF-8 on purpose)
+    (OUT / fname).write_bytes((header(name, base, description, expects) + text)
+                              .encode("utf-8", "surrogateescape"))
 
 
 def main():
