@@ -129,6 +129,10 @@ TEST_CASE("absurd command-line values are rejected with what is allowed") {
       {"run " + base + " --threads 100000",
        {"--threads", "100000", "allowed: 0 (all cores) to 1024"}},
       {"run " + base + " --seed -1", {"--seed", "-1", "allowed: 0 to"}},
+      // 2^64 in scientific notation: double(UINT64_MAX) rounds up to 2^64 itself, which was
+      // then cast to an integer (undefined; it ran with seed 0).
+      {"run " + base + " --seed 1.8446744073709551616e19",
+       {"--seed", "is out of range", "allowed: 0 to"}},
       {"run " + base + " --plan bogus", {"--plan", "bogus", "allowed: mc, lhs, sobol"}},
       {"replay " + base + " --sample 0 --plan bogus", {"--plan", "bogus", "mc, lhs, sobol"}},
       {"replay " + base + " --sample 0 --samples 0", {"--samples", "0", "allowed: 1 to 1e12"}},

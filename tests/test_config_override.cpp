@@ -104,3 +104,19 @@ TEST_CASE("Config values and number lists", "[override]") {
   CHECK_THROWS_AS(parse_number_list("", "--values"), InputError);
   CHECK_THROWS_AS(parse_number_list("1,,2", "--values"), InputError);
 }
+
+TEST_CASE("An override path is bounded like a config's nesting", "[override]") {
+  const Config base = load_config_string(baseline_text(), "baseline.toml");
+  // 40 keys: an override would build tables deeper than a file may (32 levels).
+  std::string deep = "valve";
+  for (int i = 0; i < 39; ++i) deep += ".a";
+  CHECK_THAT(override_error(base, deep, 1.0),
+             Catch::Contains("has 40 keys and 83 characters; at most 32 keys and 256 characters"));
+  const std::string long_path = "valve." + std::string(300, 'k');
+  const std::string msg = override_error(base, long_path, 1.0);
+  CHECK_THAT(msg, Catch::Contains("at most 32 keys and 256 characters allowed"));
+  CHECK(msg.size() < 400);  // the path is quoted cut to a bounded prefix
+  // A key made by an override that no reader asks for is an unknown key, as in a file.
+  CHECK_THAT(override_error(base, "valve.torque_motor.Kx", 1.0),
+             Catch::Contains("unknown key 'valve.torque_motor.Kx'"));
+}
