@@ -1,10 +1,11 @@
 // Generated mutants of every shipped config (configs/*.toml), made here at test time so that
-// they follow the configs as they change: every key line gets a misspelt key and one more
-// defect (wrong type, NaN, ±inf, a duplicate, a quoted dotted key), every config invalid
-// UTF-8, and numeric keys extreme values. Each mutant goes through `run`, `step` and `life`
-// (the analytic configs through `sobol`, the only command that reads them), under a 30 s
-// limit: exit 2 with a message naming the file, the defect's line and the key; never a signal,
-// a hang, or output. Extreme values the ranges allow may also run (exit 0).
+// they follow the configs as they change: every key line gets a misspelt key, every other one
+// one more defect in turn (wrong type, NaN, ±inf, a duplicate, a quoted dotted key), every
+// config invalid UTF-8, and every third numeric key the extremes of a double or an int64. Each
+// mutant goes through `run`, `step` and `life` (the analytic configs through `sobol`, the only
+// command that reads them), under a 30 s limit: exit 2 with a message naming the file, the defect's
+// line and the key; never a signal, a hang, or output. Extreme values the ranges allow may also run
+// (exit 0).
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -218,7 +219,10 @@ std::vector<Mutant> mutants_of(const std::string& config) {
             dist_parameter ? std::string("(allowed: ") : "did you mean '" + k.key + "'"}});
     }
     const bool number = k.kind == 'n' || k.kind == 'i';
-    switch (n % 6) {
+    // One more defect on every other key line, the kinds in turn (the CI cost: each mutant
+    // is three runs of the binary).
+    const bool every_line = keys.size() < 24;  // a small config: every kind on few lines
+    switch (every_line ? n % 6 : (n % 2 == 1 ? 6 : n / 2 % 6)) {
       case 0:
         out.push_back({id + "type", with_value(lines, k, wrong_type(k)), {at, "'" + k.path + "'"}});
         break;
@@ -249,10 +253,12 @@ std::vector<Mutant> mutants_of(const std::string& config) {
         out.push_back({id + "quoted", join_lines(l), {at, "key \"" + k.key + "." + k.key + "\""}});
         break;
       }
-      default:
+      case 5:
         out.push_back({id + "minus_inf",
                        with_value(lines, k, number ? "-inf" : "nan"),
                        {at, "'" + k.path + "'"}});
+        break;
+      default:  // every other line of a large config: the misspelling only
         break;
     }
     // Every third numeric key: the extremes of a double or an int64 (the solvers' limits on
@@ -378,5 +384,5 @@ TEST_CASE("every shipped config has mutants of every kind") {
     }
     total += m.size();
   }
-  CHECK(total >= 500);
+  CHECK(total >= 400);
 }
