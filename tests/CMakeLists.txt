@@ -17,7 +17,7 @@ set_source_files_properties(catch_main.cpp PROPERTIES COMPILE_OPTIONS "${catch_m
 add_library(servolife_test_support STATIC regex_support.cpp)
 target_link_libraries(servolife_test_support PRIVATE servolife_warnings)
 
-# test_config_mutants: ~2,000 runs of the binary (the Release suite runs them).
+# test_config_mutants: ~2,600 runs of the binary (the Release suite runs them).
 set(SERVOLIFE_LONG_TESTS test_resource_bounds test_config_mutants)
 
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
