@@ -154,8 +154,7 @@ ErosionParams read_erosion(const TableReader& t) {
   p.C = t.number("C", "(kg/kg)/(m/s)^b", Range::open_closed(0.0, 1.0));
   p.velocity_exponent = t.number("b", "-", Range::open(0.0, 10.0));
   p.f_alpha = read_angle_function(t);
-  p.max_rebounds =
-      static_cast<int>(t.integer("max_rebounds", Range::closed(0.0, 20.0), "rebounds"));
+  p.max_rebounds = t.integer<int>("max_rebounds", Range::closed(0.0, 20.0), "rebounds");
   read_jet(t.table("jet"), p);
   // The peak rate is at the boss point nearest the jet axis, xi = max(0, |offset| - width/2)
   // (make_erosion_kernel): at offset 0 that is the axis for every boss width.
