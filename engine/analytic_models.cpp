@@ -20,6 +20,44 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kUMin = 0x1p-53;        // the plan's smallest coordinate
 constexpr double kUMax = 1.0 - 0x1p-53;  // and largest
+// The largest |f| term and standard deviation allowed: the estimators square and sum f over
+// up to 1e12 rows, which must stay finite.
+constexpr double kMaxMagnitude = 1e100;
+
+// The parameter of largest magnitude among `keys` (the one to name when a range overflows).
+std::string largest_parameter(const DistributionParams& params, std::string_view fallback) {
+  std::string worst(fallback);
+  double largest = -1.0;
+  for (const auto& [key, value] : params) {
+    if (!(std::abs(value) <= largest)) {
+      largest = std::abs(value);
+      worst = key;
+    }
+  }
+  return worst;
+}
+
+// An input's sampled range and sd, and the coefficient times them, within kMaxMagnitude.
+void check_input_magnitude(const TableReader& p, const AnalyticInput& in,
+                           const DistributionParams& params) {
+  const double lo = quantile(in.distribution, kUMin);
+  const double hi = quantile(in.distribution, kUMax);
+  const double sd = std::sqrt(variance(in.distribution));
+  const double reach = std::max({std::abs(lo), std::abs(hi), sd});
+  if (!(reach <= kMaxMagnitude)) {
+    p.fail(largest_parameter(params, "dist"),
+           fmt::format("the input's sampled range [{:.4g}, {:.4g}] (sd {:.4g}) reaches beyond "
+                       "±1e100, where the estimators' sums of squares overflow; allowed: a "
+                       "distribution within ±1e100",
+                       lo, hi, sd));
+  }
+  if (!(std::abs(in.coefficient) * reach <= kMaxMagnitude)) {
+    p.fail("coefficient",
+           fmt::format("coefficient × input reaches {:.4g}, beyond ±1e100, where the "
+                       "estimators' sums of squares overflow; allowed: |coefficient| ≤ {:.4g}",
+                       std::abs(in.coefficient) * reach, kMaxMagnitude / reach));
+  }
+}
 
 std::vector<AnalyticInput> ishigami_inputs() {
   std::vector<AnalyticInput> in;
@@ -48,6 +86,7 @@ std::vector<AnalyticInput> read_linear_inputs(const TableReader& t) {
     } catch (const std::invalid_argument& e) {
       p.fail(key_quoted_in(e.what(), p.keys(), "dist"), e.what());
     }
+    check_input_magnitude(p, in, params);
     out.push_back(std::move(in));
   }
   if (out.empty()) t.fail("input", "the linear model needs at least one [[analytic.input]]");
@@ -56,7 +95,7 @@ std::vector<AnalyticInput> read_linear_inputs(const TableReader& t) {
 
 AnalyticNoise read_noise(const TableReader& t, const std::vector<AnalyticInput>& inputs) {
   AnalyticNoise n;
-  n.sd = t.number_or("noise_sd", 0.0, "unit of y", Range::non_negative());
+  n.sd = t.number_or("noise_sd", 0.0, "unit of y", Range::closed(0.0, kMaxMagnitude));
   if (t.has("noise_input") != t.has("noise_slope")) {
     t.fail(t.has("noise_input") ? "noise_input" : "noise_slope",
            "noise_input and noise_slope go together (the noise is (noise_sd + noise_slope x) Z)");
@@ -72,6 +111,13 @@ AnalyticNoise read_noise(const TableReader& t, const std::vector<AnalyticInput>&
     }
     n.input = static_cast<std::size_t>(it - inputs.begin());
     n.slope = t.number("noise_slope", "unit of y / unit of x", Range::any());
+    const auto& dist = inputs[n.input.value()].distribution;
+    const double reach = std::max(std::abs(quantile(dist, kUMin)), std::abs(quantile(dist, kUMax)));
+    if (!(std::abs(n.slope) * reach <= kMaxMagnitude)) {
+      t.fail("noise_slope", fmt::format("noise_slope × {} reaches {:.4g}, beyond ±1e100; allowed: "
+                                        "|noise_slope| ≤ {:.4g}",
+                                        name, std::abs(n.slope) * reach, kMaxMagnitude / reach));
+    }
   }
   return n;
 }
@@ -96,8 +142,8 @@ std::optional<AnalyticConfig> read_analytic_config(std::string_view text, const 
   const std::string model = t->text("model", {"ishigami", "linear"});
   if (model == "ishigami") {
     c.kind = AnalyticKind::ishigami;
-    c.a = t->number_or("a", 7.0, "-", Range::any());
-    c.b = t->number_or("b", 0.1, "-", Range::any());
+    c.a = t->number_or("a", 7.0, "-", Range::closed(-kMaxMagnitude, kMaxMagnitude));
+    c.b = t->number_or("b", 0.1, "-", Range::closed(-kMaxMagnitude / 100, kMaxMagnitude / 100));
     c.inputs = ishigami_inputs();
   } else {
     c.kind = AnalyticKind::linear;

@@ -26,7 +26,8 @@ void read_geometry(const TableReader& g, ClampingParams& p) {
                        "(the spool would touch the sleeve)",
                        p.eccentricity / kUm, p.clearance / kUm));
   }
-  p.aspect_ratio = g.number("aspect_ratio", "-", Range::at_least(1.0));
+  // K above 100 is a fibre, not a particle; it also bounds the size grid d ≤ K (c + e).
+  p.aspect_ratio = g.number("aspect_ratio", "-", Range::closed(1.0, 100.0));
   p.spool_diameter = g.number("spool_diameter_mm", "mm", pos) * kMm;
   p.land_length = g.number("land_length_mm", "mm", pos) * kMm;
 }
@@ -82,7 +83,8 @@ ClampingConfig read_clamping(const TableReader& t) {
   read_filter_cake(t.table("filter_cake"), p);
   c.particles = read_particles(t.table("particles"), c.B_fitted);
 
-  p.diameter_step = t.number("diameter_step_um", "µm", Range::open_closed(0.0, 10.0)) * kUm;
+  // At least 10 nm: the grid's bin count (d_max/Δd) bounds each sample's work.
+  p.diameter_step = t.number("diameter_step_um", "µm", Range::closed(0.01, 10.0)) * kUm;
   const std::string sum = t.text_or("diameter_sum", "grid", {"grid", "continuous"});
   p.diameter_sum = sum == "continuous" ? DiameterSum::continuous : DiameterSum::grid;
   p.clamping_coefficient = t.number("coefficient", "-", Range::non_negative());

@@ -62,7 +62,8 @@ void read_particles(const TableReader& t, ErosionParams& p) {
   const auto pos = Range::positive();
   p.size.mean_diameter = t.number("mean_diameter_um", "µm", pos) * kUm;
   p.size.spread = t.number("spread", "-", Range::open(0.0, 20.0));
-  p.particle_density = t.number("density", "kg/m³", pos);
+  // A solid's density (silica 2650, steel 7800): 1-1e5 kg/m³ keeps the impaction terms finite.
+  p.particle_density = t.number("density", "kg/m³", Range::closed(1.0, 1e5));
   const double ref_um = t.number("count_reference_size_um", "µm", pos);
   for (const double s : kGjbSizes) {
     if (std::abs(ref_um * kUm - s) <= 1e-9 * s) {

@@ -457,7 +457,12 @@ TEST_CASE("[clamping] config: bad values name the key", "[clamping][config]") {
   CHECK_THAT(error_of(replace(base, "eccentricity_um = 0.6", "eccentricity_um = -0.1")),
              Catch::Contains("clamping.geometry.eccentricity_um") && Catch::Contains(">= 0"));
   CHECK_THAT(error_of(replace(base, "aspect_ratio = 1.5", "aspect_ratio = 0.9")),
-             Catch::Contains("clamping.geometry.aspect_ratio") && Catch::Contains(">= 1"));
+             Catch::Contains("clamping.geometry.aspect_ratio") && Catch::Contains("[1, 100]"));
+  // Physical bounds (issue 25: 1e308 hung `life`, 5e-324 made the size grid endless).
+  CHECK_THAT(error_of(replace(base, "aspect_ratio = 1.5", "aspect_ratio = 1e308")),
+             Catch::Contains("clamping.geometry.aspect_ratio") && Catch::Contains("[1, 100]"));
+  CHECK_THAT(error_of(replace(base, "diameter_step_um = 1.0", "diameter_step_um = 5e-324")),
+             Catch::Contains("clamping.diameter_step_um") && Catch::Contains("[0.01, 10]"));
   CHECK_THAT(error_of(replace(base, "hardness_spool_GPa = 6.5", "hardness_spool_GPa = 0")),
              Catch::Contains("clamping.materials.hardness_spool_GPa"));
   CHECK_THAT(

@@ -194,10 +194,14 @@ TEST_CASE("a quoted value in an error is cut to a bounded prefix", "[config]") {
 }
 
 TEST_CASE("a missing required key names the unknown key that looks like it", "[config]") {
-  // Short keys too: kcx is one insertion away from kc.
-  const std::string msg = error_of(replace(baseline_text(), "kc = 1.1e-13", "kcx = 1.1e-13"));
-  CHECK_THAT(msg, Catch::Contains("bad.toml:41: missing required key 'valve.linear.kc'"));
-  CHECK_THAT(msg, Catch::Contains("found unknown key 'kcx' at bad.toml:46: did you mean 'kc'?"));
+  // Short keys too: Khx is one insertion away from Kh. (kc, the first example, is derived
+  // when left out since issue 19.8, so kcx is now an unknown key with "did you mean 'kc'".)
+  const std::string msg = error_of(replace(baseline_text(), "Kh = 2.0e5", "Khx = 2.0e5"));
+  CHECK_THAT(msg, Catch::Contains("bad.toml:18: missing required key 'valve.spool.Kh'"));
+  CHECK_THAT(msg, Catch::Contains("found unknown key 'Khx' at bad.toml:23: did you mean 'Kh'?"));
+  CHECK_THAT(error_of(replace(baseline_text(), "kc = 1.1e-13", "kcx = 1.1e-13")),
+             Catch::Contains("bad.toml:46:") && Catch::Contains("unknown key 'valve.linear.kcx'") &&
+                 Catch::Contains("did you mean 'kc'?"));
   // Case only.
   CHECK_THAT(error_of(replace(baseline_text(), "Ja = 4.0e-7", "JA = 4.0e-7")),
              Catch::Contains("found unknown key 'JA' at bad.toml:") &&

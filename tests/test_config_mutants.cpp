@@ -127,46 +127,7 @@ struct Mutant {
   std::string text;
   std::vector<std::string> expects;  // fragments of stderr ({file} is the mutant's name)
   bool may_load = false;             // an extreme value the key's range allows
-  std::string pending = {};          // why it is skipped (empty: it runs)
 };
-
-// "analytic.input[2].coefficient" -> "analytic.input[].coefficient"
-std::string without_indices(const std::string& path) {
-  std::string out;
-  bool in_index = false;
-  for (const char c : path) {
-    if (c == ']') in_index = false;
-    if (!in_index) out += c;
-    if (c == '[') in_index = true;
-  }
-  return out;
-}
-
-// Extreme values the key ranges allow but the models cannot take yet: each hangs past the 30 s
-// limit or ends in an internal error (issue 25, "Values the ranges allow but the solvers cannot
-// take" and "Overflow and underflow", another change's scope). Remove an entry once its value
-// is refused or computed: the test then checks it like the others.
-struct Pending {
-  const char* path;
-  const char* value;
-  const char* outcome;
-};
-constexpr std::array<Pending, 7> kPending = {{
-    {"valve.flow.Ph", "1e308", "step hangs"},
-    {"clamping.diameter_step_um", "5e-324", "life and run hang"},
-    {"clamping.geometry.aspect_ratio", "1e308", "life hangs"},
-    {"erosion.particles.density", "1e308", "life, run: internal error (toms748 bracket)"},
-    {"analytic.a", "1e308", "sobol: internal error (non-finite sobol.json)"},
-    {"analytic.input[].coefficient", "1e308", "sobol: internal error (non-finite exact_S1)"},
-    {"analytic.input[].upper", "1e308", "sobol: internal error (non-finite exact_S1)"},
-}};
-
-std::string pending_reason(const std::string& path, const std::string& value) {
-  for (const Pending& p : kPending) {
-    if (without_indices(path) == p.path && value == p.value) return p.outcome;
-  }
-  return {};
-}
 
 std::string with_value(const std::vector<std::string>& lines, const KeyLine& k,
                        const std::string& value) {
@@ -272,8 +233,7 @@ std::vector<Mutant> mutants_of(const std::string& config) {
         Mutant m{id + "extreme" + std::to_string(v),
                  with_value(lines, k, value),
                  {at},
-                 true,
-                 pending_reason(k.path, value)};
+                 true};
         out.push_back(std::move(m));
       }
     }
@@ -317,7 +277,7 @@ bool check_mutant(const Mutant& m, const fs::path& file, const std::string& comm
   const std::string args =
       command == "run" ? "run '" + file.string() + "' --samples 20 --out '" + out.string() + "'"
       : command == "sobol"
-          ? "sobol '" + file.string() + "' --base 16 --bootstrap 0 --out '" + out.string() + "'"
+          ? "sobol '" + file.string() + "' --samples 16 --bootstrap 0 --out '" + out.string() + "'"
           : command + " '" + file.string() + "'";
   const Result r = run_limited(args);
   const std::string wrong = verdict(m, file, command, r, out);
@@ -335,10 +295,6 @@ void check_config(const std::string& config, const std::vector<std::string>& com
   fs::create_directories(dir);
   bool all_right = true;
   for (const Mutant& m : mutants) {
-    if (!m.pending.empty()) {
-      WARN(m.name << " skipped, pending (another change's scope): " << m.pending);
-      continue;
-    }
     const fs::path file = dir / (m.name + ".toml");
     std::ofstream(file, std::ios::binary) << m.text;
     // A plain loop, not a section per mutant: Catch re-runs the test case from its top for

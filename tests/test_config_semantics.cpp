@@ -56,8 +56,8 @@ TEST_CASE("contamination.class is not a study path of the life model", "[semanti
   const std::string out = " --samples 64 --out " + test::temp_path("sem_out").string();
   for (const std::string& cmd :
        {"sweep " + kUq + " --param contamination.class --values 5,7",
-        "elasticity " + kUq + " --no-inputs --params contamination.class",
-        "require " + kUq + " --b10 100 --vary contamination.class --range 4,8"}) {
+        "elasticity " + kUq + " --no-inputs --param contamination.class",
+        "require " + kUq + " --b10 100 --param contamination.class --range 4,8"}) {
     const auto r = run(cmd + out);
     INFO(cmd);
     CHECK(r.exit_code == 2);
@@ -140,7 +140,7 @@ TEST_CASE("An uncertain eq32 input is refused with the curve gain model", "[sema
 TEST_CASE("sobol and run refuse a config whose uncertain input is inert", "[semantics][cli]") {
   const std::string cfg = test::temp_path("inert_input.toml").string();
   std::ofstream(cfg) << with_uncertain("life.trajectory.p_up");
-  for (const std::string& cmd : {"sobol " + cfg + " --base 8 --bootstrap 0",
+  for (const std::string& cmd : {"sobol " + cfg + " --samples 8 --bootstrap 0",
                                 "run " + cfg + " --samples 8"}) {
     INFO(cmd);
     const auto r = test::run(cmd);

@@ -345,3 +345,34 @@ TEST_CASE("Analytic config errors", "[sobol]") {
              Catch::Contains("noise_sd"));
   CHECK_FALSE(read_analytic_config("[valve]\n", "life.toml").has_value());
 }
+
+// Issue 25: 1e308 coefficients or bounds gave a non-finite sobol.json (an internal error). The
+// estimators square and sum f, so every term must stay within ±1e100; the message names the
+// key that overflows, at its line.
+TEST_CASE("Analytic models whose terms overflow a double are refused at the key", "[sobol]") {
+  const auto error_of = [](const std::string& text) -> std::string {
+    try {
+      read_analytic_config(text, "big.toml");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const auto linear = [](const std::string& coefficient, const std::string& upper) {
+    return "[analytic]\nmodel = \"linear\"\n[[analytic.input]]\nname = \"x\"\ncoefficient = " +
+           coefficient + "\ndist = \"uniform\"\nlower = 0.0\nupper = " + upper + "\n";
+  };
+  CHECK(error_of(linear("2.0", "6.0")).empty());
+  CHECK(error_of(linear("1e50", "1e49")).empty());  // 1e99: inside the bound
+  CHECK_THAT(error_of(linear("1.0", "1e308")),
+             Catch::Contains("big.toml:8") && Catch::Contains("'analytic.input[0].upper'") &&
+                 Catch::Contains("beyond ±1e100"));
+  CHECK_THAT(error_of(linear("1e308", "6.0")),
+             Catch::Contains("big.toml:5") && Catch::Contains("'analytic.input[0].coefficient'") &&
+                 Catch::Contains("|coefficient| ≤"));
+  CHECK_THAT(error_of("[analytic]\nmodel = \"ishigami\"\na = 1e308\n"),
+             Catch::Contains("'analytic.a'") && Catch::Contains("[-1e+100, 1e+100]"));
+  CHECK_THAT(error_of("[analytic]\nmodel = \"ishigami\"\nnoise_input = \"x1\"\n"
+                      "noise_slope = 1e308\n"),
+             Catch::Contains("'analytic.noise_slope'") && Catch::Contains("|noise_slope| ≤"));
+}
