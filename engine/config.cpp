@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "engine/derived_params.hpp"
 #include "engine/input_error.hpp"
 #include "engine/output.hpp"
 #include "engine/sha256.hpp"
@@ -57,6 +58,19 @@ void check_uncertain_paths(Config& c, TomlDocument& doc) {
   }
 }
 
+// A derived value the life model reads makes the life model read its primaries too, even those
+// read as inert for their own section (Ph is step-response only, but sets Δp = Ph − Pr).
+void mark_derived_primaries(const std::vector<DerivedValue>& derived, TomlDocument& doc) {
+  for (const DerivedValue& d : derived) {
+    if (d.overridden) continue;
+    if (life_model_use(doc, d.definition->path).kind != KeyUse::Kind::read) continue;
+    for (const std::string_view p : d.definition->primaries) {
+      doc.inert.erase(std::string(p));
+      doc.model_reads.insert(std::string(p));
+    }
+  }
+}
+
 }  // namespace
 
 void require_life_model_reads(const Config& c, std::string_view path, std::string_view where) {
@@ -88,6 +102,7 @@ Config read_config_document(const std::shared_ptr<TomlDocument>& doc) {
   if (const auto u = root.optional_table("uncertainty")) c.uncertainty = read_uncertainty(*u);
   explain_contamination(*doc);
   c.derived = resolve_derived(c);
+  mark_derived_primaries(c.derived, *doc);
   root.reject_unused();
   validate(c, root);
   c.document = doc;

@@ -45,7 +45,7 @@ struct Config {
   PilotGainModel gain{};             // [pilot_gain]: erosion length -> pressure gain (Eqs. 30-32)
   MonteCarloSettings monte_carlo{};  // [monte_carlo] (optional: defaults)
   std::vector<UncertainParameter> uncertainty;  // [[uncertainty.parameter]] (optional)
-  std::vector<DerivedValue> derived;            // kq, kc, Fmax: derived or overridden
+  std::vector<DerivedValue> derived;            // derived_params.hpp: derived or overridden
   // The parsed document with its read record (TomlDocument::model_reads/inert): which keys the
   // life model reads, for study paths (config_override) and uncertain inputs.
   std::shared_ptr<const TomlDocument> document;

@@ -2,9 +2,12 @@
 // SI (clearance_um, hardness_sleeve_GPa, system_flow_L_min, ...); converted to SI here.
 #include "engine/config_clamping.hpp"
 
+#include <limits>
+
 #include <fmt/format.h>
 
 #include "distributions/cleanliness.hpp"
+#include "engine/derived_params.hpp"
 #include "engine/toml_reader.hpp"
 #include "engine/units.hpp"
 #include "models/clamping.hpp"
@@ -15,6 +18,9 @@ namespace servolife {
 namespace {
 
 using namespace units;
+
+// A derived key left out (engine/derived_params.hpp): NaN until resolve_derived.
+constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
 
 void read_geometry(const TableReader& g, ClampingParams& p) {
   const auto pos = Range::positive();
@@ -27,7 +33,8 @@ void read_geometry(const TableReader& g, ClampingParams& p) {
                        p.eccentricity / kUm, p.clearance / kUm));
   }
   p.aspect_ratio = g.number("aspect_ratio", "-", Range::at_least(1.0));
-  p.spool_diameter = g.number("spool_diameter_mm", "mm", pos) * kMm;
+  p.spool_diameter =
+      g.derived_number("spool_diameter_mm", "mm", pos, kDvFormula).value_or(kUnset) * kMm;
   p.land_length = g.number("land_length_mm", "mm", pos) * kMm;
 }
 
@@ -51,7 +58,9 @@ void read_materials(const TableReader& m, ClampingParams& p) {
 void read_flow(const TableReader& f, ClampingParams& p) {
   const auto pos = Range::positive();
   p.viscosity = f.number("viscosity", "Pa·s", pos);
-  p.pressure_drop = f.number("pressure_drop_MPa", "MPa", pos) * kMPa;
+  p.pressure_drop =
+      f.derived_number("pressure_drop_MPa", "MPa", pos, kPressureDropFormula).value_or(kUnset) *
+      kMPa;
   p.system_flow = f.number("system_flow_L_min", "L/min", pos) * kLitrePerMin;
 }
 
@@ -87,7 +96,10 @@ ClampingConfig read_clamping(const TableReader& t) {
   p.diameter_sum = sum == "continuous" ? DiameterSum::continuous : DiameterSum::grid;
   p.clamping_coefficient = t.number("coefficient", "-", Range::non_negative());
 
-  // Relations between the sub-tables' values.
+  return c;
+}
+
+void validate_clamping(const ClampingParams& p, const TableReader& t) {
   const TableReader flow = t.table("flow");
   const double eps = interception_efficiency(p);
   if (!(eps <= 1.0)) {
@@ -104,7 +116,6 @@ ClampingConfig read_clamping(const TableReader& t) {
                           "deposition flow): raise the specific resistance",
                           cake_saturation_flow(p), initial_leakage(p)));
   }
-  return c;
 }
 
 }  // namespace servolife

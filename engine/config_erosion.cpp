@@ -5,6 +5,7 @@
 #include "engine/config_erosion.hpp"
 
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -13,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "distributions/cleanliness.hpp"
+#include "engine/derived_params.hpp"
 #include "engine/toml_reader.hpp"
 #include "engine/units.hpp"
 
@@ -22,18 +24,21 @@ namespace {
 
 using namespace units;
 
+// A derived key left out (engine/derived_params.hpp): NaN until resolve_derived.
+constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+
 void read_jet(const TableReader& j, ErosionParams& p) {
   const auto pos = Range::positive();
-  p.inlet_pressure = j.number("inlet_pressure_MPa", "MPa", pos) * kMPa;
-  p.outlet_pressure = j.number("outlet_pressure_MPa", "MPa", Range::non_negative()) * kMPa;
-  if (!(p.outlet_pressure < p.inlet_pressure)) {
-    j.fail("outlet_pressure_MPa",
-           fmt::format("outlet pressure {} MPa must be below inlet_pressure_MPa = {} MPa (the "
-                       "jet is driven by pi - pout)",
-                       p.outlet_pressure / kMPa, p.inlet_pressure / kMPa));
-  }
-  p.oil_density = j.number("oil_density", "kg/m³", pos);
-  p.oil_viscosity = j.number("oil_viscosity", "Pa·s", pos);
+  p.inlet_pressure =
+      j.derived_number("inlet_pressure_MPa", "MPa", pos, kInletFormula).value_or(kUnset) * kMPa;
+  p.outlet_pressure =
+      j.derived_number("outlet_pressure_MPa", "MPa", Range::non_negative(), kOutletFormula)
+          .value_or(kUnset) *
+      kMPa;
+  p.oil_density =
+      j.derived_number("oil_density", "kg/m³", pos, kOilDensityFormula).value_or(kUnset);
+  p.oil_viscosity =
+      j.derived_number("oil_viscosity", "Pa·s", pos, kOilViscosityFormula).value_or(kUnset);
   p.velocity_coefficient = j.number("velocity_coefficient", "-", Range::open_closed(0.0, 1.0));
 }
 
@@ -101,7 +106,7 @@ ImpactAngleFunction read_angle_function(const TableReader& t) {
 Eq32Params read_eq32(const TableReader& t) {
   const auto pos = Range::positive();
   Eq32Params g{};
-  g.p1 = t.number("p1_MPa", "MPa", pos) * kMPa;
+  g.p1 = t.derived_number("p1_MPa", "MPa", pos, kP1Formula).value_or(kUnset) * kMPa;
   g.B = t.number("B_mm", "mm", pos) * kMm;
   g.c = t.number("c_mm", "mm", pos) * kMm;
   g.e0 = t.number("e0_mm", "mm", pos) * kMm;
@@ -111,7 +116,12 @@ Eq32Params read_eq32(const TableReader& t) {
 
 PilotGainModel make_eq32_checked(const TableReader& t, const Eq32Params& g) {
   try {
-    return make_eq32_gain(g);
+    // p1 only scales Eq. 32 (the checks below concern e0); a derived p1 is set later.
+    Eq32Params scaled = g;
+    if (std::isnan(g.p1)) scaled.p1 = 1.0;
+    PilotGainModel m = make_eq32_gain(scaled);
+    m.eq32.p1 = g.p1;
+    return m;
   } catch (const std::invalid_argument& e) {
     // Everything but e0 is range-checked on reading, so what is left concerns e0.
     t.fail("e0_mm", e.what());
@@ -196,6 +206,15 @@ PilotGainModel read_pilot_gain(const TableReader& t) {
   if (!curve) t.fail("model", "model = \"curve\" needs a [pilot_gain.curve] table");
   if (eq32) curve->eq32 = eq32->eq32;  // kept for Fig. 10 (`servolife curves ... gain`)
   return *curve;
+}
+
+void validate_jet(const ErosionParams& p, const TableReader& jet) {
+  if (!(p.outlet_pressure < p.inlet_pressure)) {
+    jet.fail("outlet_pressure_MPa",
+             fmt::format("outlet pressure {} MPa must be below inlet_pressure_MPa = {} MPa (the "
+                         "jet is driven by pi - pout)",
+                         p.outlet_pressure / kMPa, p.inlet_pressure / kMPa));
+  }
 }
 
 }  // namespace servolife

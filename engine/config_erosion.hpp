@@ -10,9 +10,12 @@ class TableReader;
 
 // Reads [erosion], [erosion.jet], [erosion.geometry] and [erosion.particles]; converts to SI
 // (keys in mm, µm, MPa, deg carry the unit in their name); checks ranges and the relations
-// within the section (pout < pi, a Table 1 that starts at 0 deg and ends at 90 deg, a count
-// reference size that is a GJB420B size).
+// within the section (a Table 1 that starts at 0 deg and ends at 90 deg, a count reference
+// size that is a GJB420B size). Derived keys left out are NaN until resolve_derived.
 ErosionParams read_erosion(const TableReader& t);
+
+// pout < pi, once the derived pressures are set (validate). `jet` is [erosion.jet].
+void validate_jet(const ErosionParams& p, const TableReader& jet);
 
 // Reads [pilot_gain] (model = "eq32" | "curve"), [pilot_gain.eq32] and [pilot_gain.curve]
 // (each optional unless selected; read and checked when present). Checks that the curve is

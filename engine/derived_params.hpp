@@ -10,6 +10,12 @@
 //                                            [clamping])
 //   life.max_friction_N = Av·kp·r·Kt·ic/(Ka − Km)  Fmax of Eq. 54: the full-command drive force
 //                                            Av·kp0·xf, xf of Eqs. 1-4 at rest (ic: the demand)
+//   clamping.geometry.spool_diameter_mm = √(4·Av/π)   Dv of Eq. 42 from the spool end area
+//   clamping.flow.pressure_drop_MPa = Ph − Pr        Δp across the land (Eq. 42, static phase)
+//   erosion.jet.inlet_pressure_MPa = Ph, outlet_pressure_MPa = Pr   pi, pout of the jet velocity
+//                                            Cvel·√(2(pi − pout)/ρ) (spec 6)
+//   erosion.jet.oil_density = valve.flow.rho, oil_viscosity = clamping.flow.viscosity  one oil
+//   pilot_gain.eq32.p1_MPa = Ph                      p1 of Eq. 32: the nozzle is fed at supply
 #include <string>
 #include <string_view>
 #include <vector>
@@ -32,6 +38,18 @@ inline constexpr std::string_view kKcFormula =
 inline constexpr std::string_view kFmaxFormula =
     "Av·kp·xf, xf = r·Kt·ic/(Ka − Km) (full-command drive force, Eqs. 1-4 at rest, Eq. 54)";
 
+inline constexpr std::string_view kDvFormula = "√(4·Av/π), Av = valve.spool.Av (Eq. 42)";
+inline constexpr std::string_view kPressureDropFormula =
+    "Ph − Pr, valve.flow.Ph and valve.flow.Pr (Eq. 42, static phase)";
+inline constexpr std::string_view kInletFormula =
+    "Ph = valve.flow.Ph (pi of v = Cvel·√(2(pi − pout)/ρ): fed at supply)";
+inline constexpr std::string_view kOutletFormula =
+    "Pr = valve.flow.Pr (pout of the jet velocity: drains to return)";
+inline constexpr std::string_view kOilDensityFormula = "ρ = valve.flow.rho (the same oil)";
+inline constexpr std::string_view kOilViscosityFormula =
+    "μ = clamping.flow.viscosity (the same oil)";
+inline constexpr std::string_view kP1Formula = "Ph = valve.flow.Ph (Eq. 32: nozzle at supply)";
+
 struct DerivedDefinition {
   std::string_view path;     // the config key
   std::string_view unit;     // of the key
@@ -41,6 +59,8 @@ struct DerivedDefinition {
   double to_key_unit;                                  // SI value * this = value in `unit`
   double (*get)(const DegradationModel& m);            // SI
   void (*set)(DegradationModel& m, double x);  // x in SI
+  bool may_be_zero;                            // 0 is valid (else the value must be positive)
+  bool (*applies)(const DegradationModel& m);  // nullptr: always (else: only if its table is)
 };
 
 const std::vector<DerivedDefinition>& derived_definitions();
@@ -55,7 +75,7 @@ struct DerivedValue {
 
 // After the section readers: every derived key the config leaves out gets its formula's value;
 // a computed value that is not finite or not in the key's range is an InputError naming the
-// formula and its primaries. Returns one entry per definition.
+// formula and its primaries. Returns one entry per definition that applies.
 std::vector<DerivedValue> resolve_derived(Config& c);
 
 // The run's nominal per-sample model: the config's model, with every derived parameter that

@@ -16,6 +16,7 @@
 #include "distributions/modified_lognormal.hpp"
 #include "distributions/rosin_rammler.hpp"
 #include "distributions/rosin_rammler_strata.hpp"
+#include "engine/derived_params.hpp"
 #include "engine/random_streams.hpp"
 #include "models/clamping.hpp"
 #include "models/failure_criteria.hpp"
@@ -250,6 +251,15 @@ LifeEvaluator::LifeEvaluator(SampleModel nominal, std::vector<UncertainInput> in
     mass_flow_uncertain_ |=
         is_group(in, InputGroup::erosion_size) || is_group(in, InputGroup::erosion_kernel);
   }
+  // A derived value re-derived per sample (an uncertain Av or Pr sets Dv, Δp, pout) varies
+  // the model it feeds like an uncertain input of that group.
+  bool derived_gain = false;
+  for (const DerivedDefinition* d : nominal_.rederived) {
+    clamping_uncertain_ |= d->path.starts_with("clamping.");
+    erosion_kernel_uncertain_ |= d->path.starts_with("erosion.jet.");
+    mass_flow_uncertain_ |= d->path.starts_with("erosion.jet.");
+    derived_gain |= d->path.starts_with("pilot_gain.");
+  }
   std::tie(kp_crit_at_zero_, kp_crit_slope_) = kp_crit_coefficients(nominal_.degradation);
   const DegradationModel& m = nominal_.degradation;
   if (!erosion_kernel_uncertain_) {
@@ -275,7 +285,7 @@ LifeEvaluator::LifeEvaluator(SampleModel nominal, std::vector<UncertainInput> in
   if (!mass_flow_uncertain_) shared_mass_flow_ = particle_mass_flow_factors(m.erosion);
   // The bounds hold while the gain curve is the nominal one: no pilot_gain.* input (kp0,
   // valve.jet_amplifier.kp, only scales the target gain, class_state).
-  bool curve_uncertain = false;
+  bool curve_uncertain = derived_gain;
   for (const auto& in : inputs_) curve_uncertain |= in.definition->path.starts_with("pilot_gain.");
   if (!curve_uncertain) {
     length_bounds_ = make_length_bounds(m.gain);

@@ -116,8 +116,9 @@ PreparedRun prepare_run(const Config& c, const RunOverrides& o) {
   m.sample_revision = kSampleRevision;
   for (const DerivedValue& d : c.derived) {
     m.derived.push_back({std::string(d.definition->path), std::string(d.definition->unit),
-                         std::string(d.definition->formula), derived_source(d, c), d.value,
-                         d.formula_value});
+                         std::string(d.definition->formula), derived_source(d, c),
+                         d.value * d.definition->to_key_unit,
+                         d.formula_value * d.definition->to_key_unit});
   }
   return run;
 }

@@ -8,6 +8,8 @@
 
 #include "distributions/cleanliness.hpp"
 #include "engine/config.hpp"
+#include "engine/config_clamping.hpp"
+#include "engine/config_erosion.hpp"
 #include "engine/input_error.hpp"
 #include "engine/model_setup.hpp"
 #include "engine/toml_reader.hpp"
@@ -59,6 +61,9 @@ void validate(const Config& c, const TableReader& root) {
                               c.valve.stroke, c.valve.x0));
   }
   validate_linear_stability(c.valve, root.table("valve").table("linear"));
+  // After resolve_derived: Dv, Δp and the jet pressures may be derived.
+  validate_clamping(c.clamping.params, root.table("clamping"));
+  validate_jet(c.erosion, root.table("erosion").table("jet"));
   if (c.demand.pressure > c.valve.Ph) {
     root.table("demand").fail(
         "pressure_MPa", fmt::format("demanded pressure {} MPa exceeds the supply pressure {} MPa",
@@ -120,7 +125,7 @@ const std::vector<SampledCondition>& sampled_conditions() {
        }},
       {{"clamping.geometry.clearance_um", "clamping.geometry.eccentricity_um",
         "clamping.geometry.eccentricity_fraction", "clamping.geometry.land_length_mm",
-        "clamping.flow.system_flow_L_min"},
+        "clamping.flow.system_flow_L_min", "valve.spool.Av", "valve.flow.Pr"},  // Av, Pr: Dv, Δp
        [](const SampleModel& m) {
          const ClampingParams& p = m.degradation.clamping;
          if (!(interception_efficiency(p) <= 1.0)) {
@@ -135,7 +140,7 @@ const std::vector<SampledCondition>& sampled_conditions() {
          }
          return std::string();
        }},
-      {{"erosion.jet.inlet_pressure_MPa"},
+      {{"erosion.jet.inlet_pressure_MPa", "valve.flow.Pr"},  // Pr: a derived pout
        [](const SampleModel& m) {
          const ErosionParams& e = m.degradation.erosion;
          return e.outlet_pressure < e.inlet_pressure

@@ -1,6 +1,6 @@
-// Derived parameters (engine/derived_params.hpp): kq, kc and Fmax follow their primary inputs
-// unless the config writes them (an override, reported in summary.json), and follow an
-// uncertain primary per sample.
+// Derived parameters (engine/derived_params.hpp): kq, kc, Fmax, Dv, the land's Δp, the jet's
+// pressures and oil, and Eq. 32's p1 follow their primary inputs unless the config writes them
+// (an override, reported in summary.json), and follow an uncertain primary per sample.
 #include <cmath>
 #include <string>
 
@@ -12,6 +12,8 @@
 #include "engine/config.hpp"
 #include "engine/config_override.hpp"
 #include "engine/derived_params.hpp"
+#include "engine/life_evaluator.hpp"
+#include "engine/toml_reader.hpp"
 #include "engine/uncertain_inputs.hpp"
 
 using namespace servolife;
@@ -19,9 +21,20 @@ using test::replace;
 
 namespace {
 
-// The baseline without its written kq, kc and Fmax (lines 43, 46, 108 of configs/baseline.toml).
+// The baseline without the restatements of [valve] and [clamping] values in [clamping],
+// [erosion.jet] and [pilot_gain.eq32] (lines 137, 148, 179-182, 211 of configs/baseline.toml).
+std::string restated_baseline(std::string t = test::baseline_text()) {
+  for (const char* key : {"spool_diameter_mm = 7.57 ", "pressure_drop_MPa = 20.5 ",
+                          "inlet_pressure_MPa = 21.0 ", "outlet_pressure_MPa = 0.5 ",
+                          "oil_density = 1070.0 ", "oil_viscosity = 0.0123 ", "p1_MPa = 21.0 "}) {
+    t = replace(t, key, std::string("# ") + key);
+  }
+  return t;
+}
+
+// The baseline without any written derived value: also kq, kc and Fmax (lines 43, 46, 108).
 std::string derived_baseline() {
-  std::string t = test::baseline_text();
+  std::string t = restated_baseline();
   t = replace(t, "kq = 0.2606 ", "# kq = 0.2606 ");
   t = replace(t, "kc = 1.1e-13 ", "# kc = 1.1e-13 ");
   t = replace(t, "max_friction_N = 165.0 ", "# max_friction_N = 165.0 ");
@@ -117,7 +130,7 @@ TEST_CASE("summary.json reports every derived parameter and whether it is an ove
   CHECK_THAT(r.out, Catch::Contains("override: valve.linear.kq = 0.2606 m²/s"));
   const auto j = nlohmann::json::parse(test::read_file(dir / "summary.json"));
   const auto& d = j["derived_parameters"];
-  REQUIRE(d.size() == 3);
+  REQUIRE(d.size() == derived_definitions().size());  // the baseline has [pilot_gain.eq32]
   CHECK(d[0]["path"] == "valve.linear.kq");
   CHECK(d[0]["source"] == "override");
   CHECK(d[0]["value"] == 0.2606);
@@ -136,4 +149,136 @@ TEST_CASE("summary.json reports every derived parameter and whether it is an ove
         Approx(0.2605737737931142).epsilon(1e-14));
   std::filesystem::remove_all(dir);
   std::filesystem::remove(derived_cfg);
+}
+
+TEST_CASE("Derived Dv, the land's pressure drop, the jet's pressures and oil, and p1 equal "
+          "their formulas evaluated by hand",
+          "[derived]") {
+  const Config c = load_config_string(restated_baseline(), "restated.toml");
+  // Dv = √(4·Av/π) = √(4·4.5e-5/π) m (Eq. 42; by hand, Python double precision).
+  CHECK(c.clamping.params.spool_diameter == Approx(0.00756939756606048).epsilon(1e-14));
+  // Δp = Ph − Pr = 21e6 − 0.5e6 Pa; the jet's pi = Ph, pout = Pr; p1 = Ph (Eq. 32).
+  CHECK(c.clamping.params.pressure_drop == 20.5e6);
+  CHECK(c.erosion.inlet_pressure == 21.0e6);
+  CHECK(c.erosion.outlet_pressure == 0.5e6);
+  CHECK(c.gain.eq32.p1 == 21.0e6);
+  // One oil: valve.flow.rho and clamping.flow.viscosity.
+  CHECK(c.erosion.oil_density == 1070.0);
+  CHECK(c.erosion.oil_viscosity == 0.0123);
+  for (const char* path :
+       {"clamping.geometry.spool_diameter_mm", "clamping.flow.pressure_drop_MPa",
+        "erosion.jet.inlet_pressure_MPa", "erosion.jet.outlet_pressure_MPa",
+        "erosion.jet.oil_density", "erosion.jet.oil_viscosity", "pilot_gain.eq32.p1_MPa"}) {
+    CHECK_FALSE(derived(c, path).overridden);
+  }
+  // Derived, the supply pressure feeds the life model (Δp, pi): it is no longer inert.
+  CHECK(life_model_use(*c.document, "valve.flow.Ph").kind == KeyUse::Kind::read);
+  const Config written = load_config_string(test::baseline_text(), "baseline.toml");
+  CHECK(life_model_use(*written.document, "valve.flow.Ph").kind == KeyUse::Kind::inert);
+}
+
+TEST_CASE("A written Dv is an override, bit for bit, the formula's value beside it", "[derived]") {
+  const Config c = load_config_string(test::baseline_text(), "baseline.toml");
+  CHECK(c.clamping.params.spool_diameter == 7.57 * 1e-3);
+  const DerivedValue& dv = derived(c, "clamping.geometry.spool_diameter_mm");
+  CHECK(dv.overridden);
+  CHECK(dv.formula_value == Approx(0.00756939756606048).epsilon(1e-14));
+  CHECK(derived(c, "clamping.flow.pressure_drop_MPa").overridden);
+  CHECK(c.clamping.params.pressure_drop == 20.5 * 1e6);
+  // Without a [pilot_gain.eq32] table there is no p1 to derive.
+  std::string t = test::baseline_text();
+  const auto from = t.find("[pilot_gain.eq32]");
+  const auto to = t.find("[pilot_gain.curve]");
+  REQUIRE((from != std::string::npos && to != std::string::npos));
+  t.erase(from, to - from);
+  const Config no_eq32 = load_config_string(t, "no_eq32.toml");
+  for (const DerivedValue& d : no_eq32.derived) {
+    CHECK(d.definition->path != "pilot_gain.eq32.p1_MPa");
+  }
+}
+
+TEST_CASE("Derived pressures, oil and Dv follow Ph, Pr, rho, the viscosity and Av",
+          "[derived]") {
+  const std::string text = restated_baseline();
+  const Config ph = load_config_string(replace(text, "Ph = 21.0e6", "Ph = 25.0e6"), "ph.toml");
+  CHECK(ph.clamping.params.pressure_drop == 24.5e6);  // 25 − 0.5 MPa
+  CHECK(ph.erosion.inlet_pressure == 25.0e6);
+  CHECK(ph.gain.eq32.p1 == 25.0e6);
+  const Config pr = load_config_string(replace(text, "Pr = 0.5e6", "Pr = 1.0e6"), "pr.toml");
+  CHECK(pr.clamping.params.pressure_drop == 20.0e6);  // 21 − 1 MPa
+  CHECK(pr.erosion.outlet_pressure == 1.0e6);
+  const Config rho = load_config_string(replace(text, "rho = 1070.0", "rho = 900.0"), "rho.toml");
+  CHECK(rho.erosion.oil_density == 900.0);
+  const Config mu =
+      load_config_string(replace(text, "viscosity = 0.0123", "viscosity = 0.02"), "mu.toml");
+  CHECK(mu.erosion.oil_viscosity == 0.02);
+  // √(4·4e-5/π) m (by hand).
+  const Config av = load_config_string(replace(text, "Av = 4.5e-5", "Av = 4.0e-5"), "av.toml");
+  CHECK(av.clamping.params.spool_diameter == Approx(0.007136496464611085).epsilon(1e-14));
+  // A sweep of Ph (an override of the document) re-derives too.
+  const ConfigOverride sweep{"valve.flow.Ph", 25.0e6};
+  CHECK(apply_overrides(load_config_string(text, "restated.toml"), {&sweep, 1})
+            .clamping.params.pressure_drop == 24.5e6);
+  // Δp = Ph − Pr must be positive: Pr = Ph cannot derive it.
+  const std::string e = test::error_of(replace(text, "Pr = 0.5e6", "Pr = 21.0e6"));
+  CHECK_THAT(e, Catch::Contains("key 'clamping.flow.pressure_drop_MPa' is derived as Ph − Pr"));
+  CHECK_THAT(e, Catch::Contains("= 0 MPa"));
+}
+
+TEST_CASE("An uncertain Pr or Av moves the derived Δp, pout and Dv per sample", "[derived]") {
+  const std::string pr_text = restated_baseline() +
+                              "\n[[uncertainty.parameter]]\npath = \"valve.flow.Pr\"\n"
+                              "dist = \"uniform\"\nlower = 0.2e6\nupper = 0.8e6\n";
+  const Config c = load_config_string(pr_text, "pr.toml");
+  const auto inputs = resolve_uncertain_inputs(c.uncertainty);
+  SampleModel m = nominal_sample_model(c, inputs);
+  REQUIRE(m.rederived.size() == 2);  // Δp and pout read Pr
+  inputs[0].definition->apply(m, 0.8e6);
+  finish_inputs(m);
+  CHECK(m.degradation.clamping.pressure_drop == 20.2e6);  // 21 − 0.8 MPa
+  CHECK(m.degradation.erosion.outlet_pressure == 0.8e6);
+  const Config av = load_config_string(
+      restated_baseline() + "\n[[uncertainty.parameter]]\npath = \"valve.spool.Av\"\n"
+                            "dist = \"uniform\"\nlower = 4.0e-5\nupper = 5.0e-5\n",
+      "av.toml");
+  const auto av_inputs = resolve_uncertain_inputs(av.uncertainty);
+  SampleModel a = nominal_sample_model(av, av_inputs);
+  REQUIRE(a.rederived.size() == 1);  // Dv (Fmax is written)
+  av_inputs[0].definition->apply(a, 4.0e-5);
+  finish_inputs(a);
+  CHECK(a.degradation.clamping.spool_diameter == Approx(0.007136496464611085).epsilon(1e-14));
+  // Written (the shipped configs), nothing is re-derived.
+  const Config written = load_config_string(
+      test::baseline_text() + "\n[[uncertainty.parameter]]\npath = \"valve.flow.Pr\"\n"
+                              "dist = \"uniform\"\nlower = 0.2e6\nupper = 0.8e6\n",
+      "pr.toml");
+  CHECK(nominal_sample_model(written, resolve_uncertain_inputs(written.uncertainty))
+            .rederived.empty());
+}
+
+TEST_CASE("A sample's Δp and pout re-derived from its Pr reach the clamping and erosion models",
+          "[derived]") {
+  // The evaluator shares the nominal erosion kernel and filter cake unless what feeds them
+  // varies: a re-derived Δp, pout must make it evaluate them per sample.
+  const std::string pr_text = restated_baseline() +
+                              "\n[[uncertainty.parameter]]\npath = \"valve.flow.Pr\"\n"
+                              "dist = \"uniform\"\nlower = 0.2e6\nupper = 0.8e6\n";
+  const Config c = load_config_string(pr_text, "pr.toml");
+  auto inputs = resolve_uncertain_inputs(c.uncertainty);
+  const LifeEvaluator ev(nominal_sample_model(c, inputs), inputs, {64, 64});
+  const double u = 0.75;  // Pr = 0.2e6 + 0.75·0.6e6 = 0.65e6 Pa
+  const SampleTrace sampled = ev.trace(11, 3, {&u, 1});
+  // The same valve with Pr = 0.65e6 written: the same draws (seed, index), the same model.
+  const Config fixed = load_config_string(
+      replace(restated_baseline(), "Pr = 0.5e6", "Pr = 0.65e6"), "fixed.toml");
+  const LifeEvaluator fixed_ev(nominal_sample_model(fixed, {}), {}, {64, 64});
+  const SampleTrace expected = fixed_ev.trace(11, 3, {});
+  CHECK(sampled.erosion_rate_per_mass_flow ==
+        Approx(expected.erosion_rate_per_mass_flow).epsilon(1e-12));
+  REQUIRE(sampled.classes.size() == expected.classes.size());
+  REQUIRE_FALSE(sampled.classes.empty());
+  CHECK(sampled.classes[0].second.mean_friction ==
+        Approx(expected.classes[0].second.mean_friction).epsilon(1e-12));
+  CHECK(sampled.classes[0].second.erosion_rate ==
+        Approx(expected.classes[0].second.erosion_rate).epsilon(1e-12));
 }

@@ -283,6 +283,15 @@ CASES = [
        'dist = "uniform"\nlower = 0.5\nupper = 3.5\n\n[pilot_gain]\n')],
      ["{file}:{line@path = \"clamping.geometry.eccentricity_um\"}",
       "clamping.geometry.eccentricity_um", "= 3.5", "clearance"]),
+    # contamination.class is no uncertain input at all ("not an input that can be uncertain");
+    # e0 is one, but inert while the gain comes from the curve.
+    ("uncertain_input_inert", "b", "an uncertain input on a key the life model does not read",
+     [("[pilot_gain]\n",
+       '[[uncertainty.parameter]]\npath = "pilot_gain.eq32.e0_mm"\n'
+       'dist = "uniform"\nlower = 0.13\nupper = 0.15\n\n[pilot_gain]\n')],
+     ["{file}:{line@path = \"pilot_gain.eq32.e0_mm\"}", "uncertainty.parameter.path",
+      '"pilot_gain.eq32.e0_mm"', "is not read by the life model", 'pilot_gain.model = "curve"',
+      "[pilot_gain.curve]"]),
     ("sampled_extreme_underflows", "u", "a lognormal so wide that its sampled extremes are 0 or inf",
      [("median = 1.206\ngsd = 1.15", "median = 1.206\ngsd = 1.0e40")],
      ["{file}:", "clamping.materials.crushing_stress_GPa", "sampled values", "allows (> 0 GPa)"]),
