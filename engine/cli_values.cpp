@@ -158,9 +158,13 @@ CLI::Option* add_name_list_option(CLI::App* cmd, const std::string& name,
       ->type_name(type);
 }
 
-CLI::Option* add_choice_option(CLI::App* cmd, const std::string& name, std::string& target,
-                               std::vector<std::string> allowed, const std::string& help,
-                               const std::string& deflt) {
+namespace {
+
+// Both overloads: `target` is a std::string or a std::optional<std::string>.
+template <typename Target>
+CLI::Option* add_choice(CLI::App* cmd, const std::string& name, Target& target,
+                        std::vector<std::string> allowed, const std::string& help,
+                        const std::string& deflt) {
   const std::string type = fmt::format("{{{}}}", fmt::join(allowed, ","));
   return cmd
       ->add_option_function<std::string>(
@@ -172,18 +176,18 @@ CLI::Option* add_choice_option(CLI::App* cmd, const std::string& name, std::stri
       ->type_name(type);
 }
 
+}  // namespace
+
+CLI::Option* add_choice_option(CLI::App* cmd, const std::string& name, std::string& target,
+                               std::vector<std::string> allowed, const std::string& help,
+                               const std::string& deflt) {
+  return add_choice(cmd, name, target, std::move(allowed), help, deflt);
+}
+
 CLI::Option* add_choice_option(CLI::App* cmd, const std::string& name,
                                std::optional<std::string>& target, std::vector<std::string> allowed,
                                const std::string& help, const std::string& deflt) {
-  const std::string type = fmt::format("{{{}}}", fmt::join(allowed, ","));
-  return cmd
-      ->add_option_function<std::string>(
-          name,
-          [name, &target, allowed = std::move(allowed)](const std::string& v) {
-            target = choice_value(name, v, allowed);
-          },
-          with_default(help, deflt))
-      ->type_name(type);
+  return add_choice(cmd, name, target, std::move(allowed), help, deflt);
 }
 
 void add_samples_option(CLI::App* cmd, std::optional<std::uint64_t>& samples,

@@ -130,10 +130,11 @@ std::string fit_text(const DistributionFit& f) {
 std::string life_fits_text(const LifeAnalysis& a) {
   const LifeFitReport& r = a.fits;
   std::string out = fmt::format(
-      "life fits: at-installation fraction p0 = {:.2f} % [{:.2f}, {:.2f}] ({} zero lives); G "
-      "fitted to the positive lives\n",
+      "life fits: at-installation fraction p0 = {:.2f} % [{:.2f}, {:.2f}] ({} zero lives); {}\n",
       100.0 * (r.zero_life.samples > 0 ? r.zero_life.interval.estimate : 0.0),
-      100.0 * r.zero_life.interval.lower, 100.0 * r.zero_life.interval.upper, r.zero_life.count);
+      100.0 * r.zero_life.interval.lower, 100.0 * r.zero_life.interval.upper, r.zero_life.count,
+      r.weibull.fitted || r.lognormal.fitted ? "G fitted to the positive lives"
+                                             : "no G fitted (below)");
   out += fit_text(r.weibull);
   out += fit_text(r.lognormal);
   out += fmt::format("  preferred by AIC: {}\n", r.preferred ? to_string(*r.preferred) : "none");

@@ -42,19 +42,31 @@ inline std::string read_file(const std::filesystem::path& path) {
   return s.str();
 }
 
-// Run the binary with `args` (shell syntax); stdout and stderr captured separately.
-inline Result run(const std::string& args) {
+// Run `prefix servolife args` (shell syntax); stdout and stderr captured separately. A process
+// ended by a signal gives 128 + the signal, as a shell reports it.
+inline Result run_with_prefix(const std::string& prefix, const std::string& args) {
   const auto err_file = temp_path("stderr.txt");
-  const std::string cmd = kBinary + " " + args + " 2>" + err_file.string();
+  const std::string cmd = prefix + kBinary + " " + args + " 2>" + err_file.string();
   FILE* pipe = ::popen(cmd.c_str(), "r");
   REQUIRE(pipe != nullptr);
   std::string out;
-  std::array<char, 4096> buf{};
+  std::array<char, 65536> buf{};
   while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
   const int status = ::pclose(pipe);
   std::string err = read_file(err_file);
   std::filesystem::remove(err_file);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err};
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out, err};
+}
+
+inline Result run(const std::string& args) { return run_with_prefix("", args); }
+
+// `servolife args` killed after `seconds` by timeout(1) (exit 137), for inputs that once hung
+// it (a FIFO as a config, values a solver could not meet).
+inline Result run_limited(const std::string& args, int seconds = 60) {
+  std::string prefix = "timeout -s KILL ";  // appended, not `+`: a GCC 12 -Warray-bounds false
+  prefix += std::to_string(seconds);         // positive fires on the concatenation
+  prefix += ' ';
+  return run_with_prefix(prefix, args);
 }
 
 // A copy of `base` (default: the baseline) with `from` replaced by `to`, in the temp directory.

@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include "engine/config.hpp"
+#include "engine/config_override.hpp"
 #include "engine/input_error.hpp"
 
 namespace servolife::test {
@@ -27,6 +28,17 @@ inline std::string replace(std::string text, const std::string& from, const std:
   const auto pos = text.find(from);
   REQUIRE(pos != std::string::npos);
   return text.replace(pos, from.size(), to);
+}
+
+// The message of applying `path = value` to `c` ("" when it applies).
+inline std::string override_error(const Config& c, const std::string& path, double value) {
+  const ConfigOverride o{path, value};
+  try {
+    apply_overrides(c, {&o, 1});
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 inline std::string error_of(const std::string& text) {

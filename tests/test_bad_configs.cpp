@@ -14,7 +14,6 @@
 #include <catch2/catch.hpp>
 
 #include "cli_support.hpp"
-#include "cli_timeout.hpp"
 
 namespace fs = std::filesystem;
 using servolife::test::kBaseline;
@@ -75,7 +74,7 @@ bool nothing_written(const fs::path& dir) {
 
 void check_rejected(const std::string& args, const std::vector<std::string>& expects,
                     const fs::path& out_dir) {
-  const auto r = servolife::test::run_limited(args);  // 30 s: a FIFO once blocked forever
+  const auto r = servolife::test::run_limited(args, 30);  // 30 s: a FIFO once blocked forever
   INFO("servolife " << args << "\nexit " << r.exit_code << "\nstderr: " << r.err);
   CHECK(r.exit_code == 2);
   for (const auto& e : expects) CHECK_THAT(r.err, Catch::Contains(e));

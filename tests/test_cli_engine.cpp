@@ -93,6 +93,17 @@ TEST_CASE("run --json: the documented summary schema", "[cli]") {
   std::filesystem::remove_all(dir);
 }
 
+// The p0 line once said "G fitted to the positive lives" when nothing could be fitted.
+TEST_CASE("run: the text summary's life-fit line says when no G is fitted", "[cli]") {
+  const Result one = run("run " + kUq + " --samples 1");
+  REQUIRE(one.exit_code == 0);
+  CHECK_THAT(one.out, Catch::Contains("(0 zero lives); no G fitted (below)"));
+  CHECK_THAT(one.out, !Catch::Contains("G fitted to the positive lives"));
+  const Result many = run("run " + kUq + " --samples 300");
+  REQUIRE(many.exit_code == 0);
+  CHECK_THAT(many.out, Catch::Contains("G fitted to the positive lives"));
+}
+
 TEST_CASE("replay gives the same life as the run for that sample", "[cli]") {
   const auto dir = temp_path("run_replay");
   std::filesystem::remove_all(dir);

@@ -19,28 +19,13 @@
 
 using nlohmann::json;
 using servolife::test::kBaseline;
-using servolife::test::kBinary;
 using servolife::test::read_file;
 using servolife::test::Result;
+using servolife::test::run_limited;
 using servolife::test::temp_path;
 
 namespace {
 
-// The binary under `timeout`: a hang ends as exit 124 instead of stalling ctest.
-Result run_limited(const std::string& args, int seconds = 60) {
-  const auto err_file = temp_path("limits_stderr.txt");
-  const std::string cmd =
-      "timeout " + std::to_string(seconds) + " " + kBinary + " " + args + " 2>" + err_file.string();
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  std::string out;
-  std::array<char, 65536> buf{};
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  std::string err = read_file(err_file);
-  std::filesystem::remove(err_file);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err};
-}
 
 // The baseline with each `key = ` line (the first one, at the start of a line) given a value.
 std::string config_with(const std::vector<std::pair<std::string, std::string>>& edits,

@@ -18,7 +18,6 @@
 #include <catch2/catch.hpp>
 
 #include "cli_support.hpp"
-#include "cli_timeout.hpp"
 
 namespace fs = std::filesystem;
 using servolife::test::kBinary;
@@ -279,7 +278,7 @@ bool check_mutant(const Mutant& m, const fs::path& file, const std::string& comm
       : command == "sobol"
           ? "sobol '" + file.string() + "' --samples 16 --bootstrap 0 --out '" + out.string() + "'"
           : command + " '" + file.string() + "'";
-  const Result r = run_limited(args);
+  const Result r = run_limited(args, 30);
   const std::string wrong = verdict(m, file, command, r, out);
   fs::remove_all(out);
   INFO("servolife " << args << "\n  " << wrong << "; exit " << r.exit_code

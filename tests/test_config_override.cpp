@@ -9,21 +9,12 @@
 #include "engine/input_error.hpp"
 
 using namespace servolife;
+using servolife::test::override_error;
 using servolife::test::baseline_text;
 
 namespace {
 
 const std::string kUq = std::string(SERVOLIFE_SOURCE_DIR) + "/configs/uq-baseline.toml";
-
-std::string override_error(const Config& c, const std::string& path, double value) {
-  const ConfigOverride o{path, value};
-  try {
-    apply_overrides(c, {&o, 1});
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 }  // namespace
 

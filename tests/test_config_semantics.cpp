@@ -12,20 +12,11 @@
 #include "engine/toml_reader.hpp"
 
 using namespace servolife;
+using servolife::test::override_error;
 
 namespace {
 
 const std::string kUq = std::string(SERVOLIFE_SOURCE_DIR) + "/configs/uq-baseline.toml";
-
-std::string override_error(const Config& c, const std::string& path, double value) {
-  const ConfigOverride o{path, value};
-  try {
-    apply_overrides(c, {&o, 1});
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 // The baseline with one uncertain input appended (and `from` replaced by `to` first).
 std::string with_uncertain(const std::string& path, const std::string& from = {},
