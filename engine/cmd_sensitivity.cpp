@@ -11,6 +11,7 @@
 #include "engine/cli_values.hpp"
 #include "engine/config.hpp"
 #include "engine/input_error.hpp"
+#include "engine/figures.hpp"
 #include "engine/json_util.hpp"
 #include "models/trajectory_sensitivity.hpp"
 
@@ -70,13 +71,16 @@ void run_sensitivity(const SensitivityOptions& o) {
   const SensitivitySeries s = trajectory_sensitivity(c.valve, ic, c.solver, params);
   std::vector<double> steady;
   for (int p : params) steady.push_back(steady_sensitivity(c.valve, ic, p));
+  // The printed series are thinned as step's (at most kMaxPrintedSamples points: a 100 s
+  // horizon once printed 104 MB of JSON); the summary's maxima use every sample.
+  const PrintedIndices shown = printed_indices(s.t.size());
+  std::vector<std::vector<double>> columns{printed(s.t, shown), printed(s.Ps, shown)};
+  for (const auto& d : s.dPs) columns.push_back(printed(d, shown));
   if (o.csv) {
     std::vector<std::string> header{"t_s", "Ps_Pa"};
-    std::vector<const std::vector<double>*> cols{&s.t, &s.Ps};
-    for (std::size_t j = 0; j < params.size(); ++j) {
-      header.push_back("dPs_d" + std::string(kLinearParamNames[params[j]]));
-      cols.push_back(&s.dPs[j]);
-    }
+    for (int p : params) header.push_back("dPs_d" + std::string(kLinearParamNames[p]));
+    std::vector<const std::vector<double>*> cols;
+    for (const auto& column : columns) cols.push_back(&column);
     std::cout << csv_table(header, cols);
     return;
   }
@@ -94,9 +98,10 @@ void run_sensitivity(const SensitivityOptions& o) {
     const std::string name(kLinearParamNames[params[k]]);
     j["params"].push_back(name);
     j["steady_state"][name] = steady[k];
-    lambdas[name] = s.dPs[k];
+    lambdas[name] = columns[2 + k];
   }
-  j["series"] = {{"t_s", s.t}, {"Ps_Pa", s.Ps}, {"dPs_dparam", lambdas}};
+  j["series_stride"] = shown.stride;
+  j["series"] = {{"t_s", columns[0]}, {"Ps_Pa", columns[1]}, {"dPs_dparam", lambdas}};
   std::cout << checked_dump(j, "sensitivity JSON") << '\n';
 }
 

@@ -13,23 +13,26 @@
 
 namespace servolife {
 
-PrintedSeries decimate(const PressureSeries& s, std::size_t max_points) {
-  const std::size_t n = s.t.size();
-  PrintedSeries out;
-  if (n <= max_points || max_points < 2) {
-    out.series = s;
-    return out;
+PrintedIndices printed_indices(std::size_t n, std::size_t max_points) {
+  PrintedIndices out;
+  if (n > max_points && max_points >= 2) {
+    out.stride = (n - 1 + (max_points - 2)) / (max_points - 1);  // ceil((n - 1)/(max - 1))
   }
-  out.stride = (n - 1 + (max_points - 2)) / (max_points - 1);  // ceil((n - 1)/(max - 1))
-  for (std::size_t i = 0; i < n; i += out.stride) {
-    out.series.t.push_back(s.t[i]);
-    out.series.Ps.push_back(s.Ps[i]);
-  }
-  if ((n - 1) % out.stride != 0) {
-    out.series.t.push_back(s.t.back());
-    out.series.Ps.push_back(s.Ps.back());
-  }
+  for (std::size_t i = 0; i < n; i += out.stride) out.index.push_back(i);
+  if (n > 0 && (n - 1) % out.stride != 0) out.index.push_back(n - 1);
   return out;
+}
+
+std::vector<double> printed(const std::vector<double>& v, const PrintedIndices& p) {
+  std::vector<double> out;
+  out.reserve(p.index.size());
+  for (std::size_t i : p.index) out.push_back(v[i]);
+  return out;
+}
+
+PrintedSeries decimate(const PressureSeries& s, std::size_t max_points) {
+  const PrintedIndices p = printed_indices(s.t.size(), max_points);
+  return {{printed(s.t, p), printed(s.Ps, p)}, p.stride};
 }
 
 NominalStep nominal_step(const Config& c, const std::optional<double>& current, ValveModel model) {

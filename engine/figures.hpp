@@ -21,6 +21,13 @@ struct NominalStep {
 // chart): every stride-th sample from t = 0, and the last one. The metrics are always those
 // of the full series.
 inline constexpr std::size_t kMaxPrintedSamples = 20001;
+struct PrintedIndices {
+  std::vector<std::size_t> index;  // 0, stride, 2 stride, ..., and n - 1
+  std::size_t stride = 1;          // 1: every sample
+};
+PrintedIndices printed_indices(std::size_t n, std::size_t max_points = kMaxPrintedSamples);
+// The entries of `v` at `p.index`.
+std::vector<double> printed(const std::vector<double>& v, const PrintedIndices& p);
 struct PrintedSeries {
   PressureSeries series;
   std::size_t stride = 1;  // 1: every sample

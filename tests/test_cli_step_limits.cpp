@@ -4,6 +4,7 @@
 // errors naming the key (exit 2), never a hang, a 1-point series, a huge output or inf/nan.
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -170,6 +171,31 @@ TEST_CASE("solver keys the solver cannot take are refused, exit 2 naming the key
       CHECK_THAT(r.err, Catch::Contains(key) && Catch::Contains("allowed"));
     }
   }
+}
+
+TEST_CASE("sensitivity thins its printed series like step", "[cli]") {
+  // 100 s every 0.1 ms once printed 104 MB of JSON (1,000,001 samples of 17 sensitivities).
+  const Result r = run_limited("sensitivity " + config_with({{"horizon_s", "100.0"}}, "sens100") +
+                                   " --param kp,Ff --json",
+                               60);
+  REQUIRE(r.exit_code == 0);
+  const json j = json::parse(r.out);
+  CHECK(j["series_stride"].get<int>() == 50);
+  REQUIRE(j["series"]["t_s"].size() == 20001);
+  CHECK(j["series"]["dPs_dparam"]["kp"].size() == 20001);
+  CHECK(j["series"]["t_s"].back().get<double>() == Approx(100.0));
+  // The steady sensitivities do not depend on the horizon (Eq. 17 at rest).
+  const json base = json::parse(run_limited("sensitivity " + config_with({}, "sens015") +
+                                                " --param kp,Ff --json",
+                                            60)
+                                    .out);
+  CHECK(base["series_stride"].get<int>() == 1);
+  CHECK(j["steady_state"]["kp"].get<double>() == base["steady_state"]["kp"].get<double>());
+  // The CSV has the same rows.
+  const Result csv = run_limited(
+      "sensitivity " + config_with({{"horizon_s", "100.0"}}, "sens100c") + " --param kp --csv", 60);
+  REQUIRE(csv.exit_code == 0);
+  CHECK(std::count(csv.out.begin(), csv.out.end(), '\n') == 20002);  // header + 20,001
 }
 
 TEST_CASE("a response the solver cannot integrate in its step limit is an input error", "[cli]") {
