@@ -65,10 +65,24 @@ if(SERVOLIFE_MPI)
 endif()
 # ---- end MPI ------------------------------------------------------------------------------
 
-# Dependency direction: distributions <- models <- engine, never back.
+# Dependency direction: distributions <- models <- engine, never back; within engine/, the
+# folders' direction of DEVELOPERS.md "Layout".
 add_subdirectory(distributions)
 add_subdirectory(models)
 add_subdirectory(engine)
+
+# The include direction is checked before the engine compiles, again whenever a source file
+# changes: a wrong include fails the build naming the file and line (cmake/check_layering.cmake).
+file(GLOB_RECURSE SERVOLIFE_LAYERED_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/engine/*.[ch]pp
+     ${PROJECT_SOURCE_DIR}/models/*.[ch]pp ${PROJECT_SOURCE_DIR}/distributions/*.[ch]pp)
+add_custom_command(
+  OUTPUT ${PROJECT_BINARY_DIR}/layering.stamp
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DSTAMP=${PROJECT_BINARY_DIR}/layering.stamp
+          -P ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake
+  DEPENDS ${SERVOLIFE_LAYERED_SOURCES} ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake
+  COMMENT "Checking the include direction of engine/, models/, distributions/")
+add_custom_target(servolife_layering DEPENDS ${PROJECT_BINARY_DIR}/layering.stamp)
+add_dependencies(servolife_distributions servolife_layering)
 
 # Precompiled headers: the heavy third-party headers (Boost.Math/Odeint, Eigen, toml++,
 # nlohmann-json, fmt, Catch2) once per target instead of once per file. Cuts the build

@@ -2,7 +2,7 @@
 // the class total (Eq. 47) from a table, for the baseline [clamping] configuration.
 #include <benchmark/benchmark.h>
 
-#include "engine/config.hpp"
+#include "engine/config/config.hpp"
 #include "models/clamping.hpp"
 #include "models/mission.hpp"
 

@@ -12,11 +12,11 @@
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/ranlux.hpp>
 
-#include "engine/accumulator.hpp"
-#include "engine/pipeline.hpp"
-#include "engine/random_streams.hpp"
-#include "engine/run_statistics.hpp"
-#include "engine/sampling_plan.hpp"
+#include "engine/stats/accumulator.hpp"
+#include "engine/mc/pipeline.hpp"
+#include "engine/mc/random_streams.hpp"
+#include "engine/stats/run_statistics.hpp"
+#include "engine/mc/sampling_plan.hpp"
 
 using namespace servolife;
 

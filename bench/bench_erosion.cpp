@@ -7,7 +7,7 @@
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/uniform_01.hpp>
 
-#include "engine/config.hpp"
+#include "engine/config/config.hpp"
 #include "models/erosion.hpp"
 
 using namespace servolife;

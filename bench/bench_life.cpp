@@ -1,4 +1,4 @@
-// The per-sample life model (engine/life_evaluator) and the whole Monte-Carlo pipeline:
+// The per-sample life model (engine/run/life_evaluator) and the whole Monte-Carlo pipeline:
 // one life sample of uq-baseline (LifeEvaluator::evaluate on a batch), and run_samples at 1
 // and 2 threads on configs/uq-baseline.toml (uncertain inputs, Markov trajectory) and on
 // configs/baseline.toml (every input fixed, progressive trajectory). Counters are full life
@@ -9,11 +9,11 @@
 
 #include <benchmark/benchmark.h>
 
-#include "engine/config.hpp"
-#include "engine/model_setup.hpp"
-#include "engine/pipeline.hpp"
-#include "engine/run_setup.hpp"
-#include "engine/sampling_plan.hpp"
+#include "engine/config/config.hpp"
+#include "engine/config/model_setup.hpp"
+#include "engine/mc/pipeline.hpp"
+#include "engine/run/run_setup.hpp"
+#include "engine/mc/sampling_plan.hpp"
 #include "models/pilot_gain.hpp"
 
 using namespace servolife;

@@ -8,7 +8,7 @@
 #include <benchmark/benchmark.h>
 
 #include "bench/serial_reference.hpp"
-#include "engine/config.hpp"
+#include "engine/config/config.hpp"
 
 using namespace servolife;
 

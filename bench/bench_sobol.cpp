@@ -7,9 +7,9 @@
 
 #include <benchmark/benchmark.h>
 
-#include "engine/analytic_models.hpp"
-#include "engine/random_streams.hpp"
-#include "engine/sobol.hpp"
+#include "engine/run/analytic_models.hpp"
+#include "engine/mc/random_streams.hpp"
+#include "engine/studies/sobol.hpp"
 
 using namespace servolife;
 

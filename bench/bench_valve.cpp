@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "engine/config.hpp"
+#include "engine/config/config.hpp"
 #include "models/failure_criteria.hpp"
 #include "models/trajectory_sensitivity.hpp"
 #include "models/valve_linear.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 // A straightforward serial implementation of the per-sample life model of
-// engine/life_evaluator (README "How a Monte-Carlo sample works"): the baseline a careful
+// engine/run/life_evaluator (README "How a Monte-Carlo sample works"): the baseline a careful
 // engineer writes first, kept to time the engine against (bench/bench_serial_reference.cpp,
 // README "Performance") and to check it (tests/test_serial_reference.cpp).
 //
@@ -12,18 +12,18 @@
 // No batching, no per-bin or per-run caches, no Chernoff shortcut, no TBB; the plain
 // Accumulator::add per sample. The only thing hoisted out of the sample loop is the erosion
 // kernel (w(d) table, ~0.1 ms) when no kernel input is uncertain: building it per sample would
-// be a strawman. Same plan points and random streams as the engine (engine/random_streams),
+// be a strawman. Same plan points and random streams as the engine (engine/mc/random_streams),
 // so every sample's result is bit-identical to LifeEvaluator's.
 #include <cstdint>
 #include <optional>
 #include <vector>
 
 #include "distributions/rosin_rammler_strata.hpp"
-#include "engine/accumulator.hpp"
-#include "engine/config.hpp"
-#include "engine/run_setup.hpp"
-#include "engine/sampling_plan.hpp"
-#include "engine/uncertain_inputs.hpp"
+#include "engine/stats/accumulator.hpp"
+#include "engine/config/config.hpp"
+#include "engine/run/run_setup.hpp"
+#include "engine/mc/sampling_plan.hpp"
+#include "engine/config/uncertain_inputs.hpp"
 #include "models/erosion.hpp"
 
 namespace servolife::serial {

@@ -1,7 +1,7 @@
 #pragma once
 // A model that cannot give a valid result for its inputs: not a bug (no assert), but not a
 // number either. The engine turns it into an InputError naming the config keys behind `kind`
-// (engine/model_guard.hpp), so the user sees exit 2 and which input to change.
+// (engine/deterministic/model_guard.hpp), so the user sees exit 2 and which input to change.
 #include <cstdio>
 #include <stdexcept>
 #include <string>

@@ -76,3 +76,13 @@ add_test(NAME report_screenshot
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_report_screenshot.sh
                  $<TARGET_FILE:servolife> ${PROJECT_SOURCE_DIR})
 set_tests_properties(report_screenshot PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240)
+
+# The include direction (DEVELOPERS.md "Layout"): the tree passes, and a tree with wrong
+# includes fails naming each file and line.
+add_test(NAME layering_of_the_source_tree
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+                 -P ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake)
+add_test(NAME layering_check_names_each_wrong_include
+         COMMAND ${CMAKE_COMMAND} -DCHECKER=${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake
+                 -DTREE=${CMAKE_CURRENT_SOURCE_DIR}/layering/wrong
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_wrong_tree.cmake)

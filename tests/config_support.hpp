@@ -7,9 +7,9 @@
 
 #include <catch2/catch.hpp>
 
-#include "engine/config.hpp"
-#include "engine/config_override.hpp"
-#include "engine/input_error.hpp"
+#include "engine/config/config.hpp"
+#include "engine/config/override.hpp"
+#include "engine/util/input_error.hpp"
 
 namespace servolife::test {
 

@@ -7,8 +7,8 @@
 
 #include <boost/math/distributions/normal.hpp>
 
-#include "engine/pipeline.hpp"
-#include "engine/random_streams.hpp"
+#include "engine/mc/pipeline.hpp"
+#include "engine/mc/random_streams.hpp"
 
 namespace servolife::test {
 

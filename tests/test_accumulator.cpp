@@ -10,10 +10,10 @@
 #include <boost/math/distributions/lognormal.hpp>
 #include <catch2/catch.hpp>
 
-#include "engine/accumulator.hpp"
-#include "engine/quantile_sketch.hpp"
-#include "engine/random_streams.hpp"
-#include "engine/run_statistics.hpp"
+#include "engine/stats/accumulator.hpp"
+#include "engine/stats/quantile_sketch.hpp"
+#include "engine/mc/random_streams.hpp"
+#include "engine/stats/run_statistics.hpp"
 
 using namespace servolife;
 

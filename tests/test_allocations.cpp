@@ -30,10 +30,10 @@
 #include <string>
 #include <vector>
 
-#include "engine/config.hpp"
-#include "engine/pipeline.hpp"
-#include "engine/run_setup.hpp"
-#include "engine/sampling_plan.hpp"
+#include "engine/config/config.hpp"
+#include "engine/mc/pipeline.hpp"
+#include "engine/run/run_setup.hpp"
+#include "engine/mc/sampling_plan.hpp"
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define SERVOLIFE_COUNT_MALLOC 0

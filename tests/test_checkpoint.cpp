@@ -17,10 +17,10 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
-#include "engine/checkpoint.hpp"
-#include "engine/random_streams.hpp"
-#include "engine/run_setup.hpp"
-#include "engine/version.hpp"
+#include "engine/mc/checkpoint.hpp"
+#include "engine/mc/random_streams.hpp"
+#include "engine/run/run_setup.hpp"
+#include "engine/util/version.hpp"
 #include "lognormal_evaluator.hpp"
 
 using namespace servolife;

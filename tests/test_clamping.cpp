@@ -20,8 +20,8 @@
 #include <catch2/catch.hpp>
 
 #include "distributions/cleanliness.hpp"
-#include "engine/config.hpp"
-#include "engine/input_error.hpp"
+#include "engine/config/config.hpp"
+#include "engine/util/input_error.hpp"
 #include "models/clamping.hpp"
 #include "models/filter_cake.hpp"
 #include "models/mission.hpp"

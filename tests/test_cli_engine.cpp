@@ -15,8 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
-#include "engine/sha256.hpp"
-#include "engine/version.hpp"
+#include "engine/util/sha256.hpp"
+#include "engine/util/version.hpp"
 #include "regex_support.hpp"
 
 using nlohmann::json;
@@ -271,7 +271,7 @@ TEST_CASE("run: sampled inputs that can break a cross-field condition are reject
           "[cli]") {
   // An eccentricity up to 3.5 µm against the 3 µm baseline clearance: some samples would have
   // e1 >= h, which the clamping model cannot evaluate. The upper end of the sampled range is
-  // checked when the config is read (engine/validate.cpp), so no sample runs and the message
+  // checked when the config is read (engine/config/validate.cpp), so no sample runs and the message
   // names the input's line, the value at the end of its range and the condition.
   const std::string config =
       bad_config("[contamination]",

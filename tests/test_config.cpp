@@ -8,10 +8,10 @@
 
 #include <catch2/catch.hpp>
 
-#include "engine/config.hpp"
-#include "engine/input_error.hpp"
-#include "engine/sha256.hpp"
-#include "engine/toml_reader.hpp"
+#include "engine/config/config.hpp"
+#include "engine/util/input_error.hpp"
+#include "engine/util/sha256.hpp"
+#include "engine/config/toml_reader.hpp"
 
 #include "config_support.hpp"
 

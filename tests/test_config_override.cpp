@@ -1,12 +1,12 @@
-// Config overrides for sensitivity studies (engine/config_override.hpp): a value written into
+// Config overrides for sensitivity studies (engine/config/override.hpp): a value written into
 // the parsed document and validated like input, uncertain inputs fixed, clear errors.
 #include <string>
 
 #include <catch2/catch.hpp>
 
 #include "config_support.hpp"
-#include "engine/config_override.hpp"
-#include "engine/input_error.hpp"
+#include "engine/config/override.hpp"
+#include "engine/util/input_error.hpp"
 
 using namespace servolife;
 using servolife::test::override_error;

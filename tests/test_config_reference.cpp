@@ -16,8 +16,8 @@
 
 #include "cli_support.hpp"
 #include "distributions/parameter_distribution.hpp"
-#include "engine/toml_reader.hpp"
-#include "engine/uncertain_inputs.hpp"
+#include "engine/config/toml_reader.hpp"
+#include "engine/config/uncertain_inputs.hpp"
 
 using nlohmann::json;
 

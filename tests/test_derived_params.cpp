@@ -1,4 +1,4 @@
-// Derived parameters (engine/derived_params.hpp): kq, kc, Fmax, Dv, the land's Δp, the jet's
+// Derived parameters (engine/config/derived_params.hpp): kq, kc, Fmax, Dv, the land's Δp, the jet's
 // pressures and oil, and Eq. 32's p1 follow their primary inputs unless the config writes them
 // (an override, reported in summary.json), and follow an uncertain primary per sample.
 #include <cmath>
@@ -9,12 +9,12 @@
 
 #include "cli_support.hpp"
 #include "config_support.hpp"
-#include "engine/config.hpp"
-#include "engine/config_override.hpp"
-#include "engine/derived_params.hpp"
-#include "engine/life_evaluator.hpp"
-#include "engine/toml_reader.hpp"
-#include "engine/uncertain_inputs.hpp"
+#include "engine/config/config.hpp"
+#include "engine/config/override.hpp"
+#include "engine/config/derived_params.hpp"
+#include "engine/run/life_evaluator.hpp"
+#include "engine/config/toml_reader.hpp"
+#include "engine/config/uncertain_inputs.hpp"
 
 using namespace servolife;
 using test::replace;

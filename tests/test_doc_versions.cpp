@@ -1,11 +1,11 @@
 // The README states the checkpoint format version: it must be the code's kCheckpointVersion
-// (engine/checkpoint.hpp). Read from README "Interrupting and resuming", the Format bullet.
+// (engine/mc/checkpoint.hpp). Read from README "Interrupting and resuming", the Format bullet.
 #include <string>
 
 #include <catch2/catch.hpp>
 
 #include "cli_support.hpp"
-#include "engine/checkpoint.hpp"
+#include "engine/mc/checkpoint.hpp"
 #include "regex_support.hpp"
 
 TEST_CASE("the README's checkpoint format version is the code's", "[docs][checkpoint]") {

@@ -16,8 +16,8 @@
 #include <boost/random/uniform_01.hpp>
 #include <catch2/catch.hpp>
 
-#include "engine/config.hpp"
-#include "engine/input_error.hpp"
+#include "engine/config/config.hpp"
+#include "engine/util/input_error.hpp"
 #include "models/erosion.hpp"
 
 #include "config_support.hpp"

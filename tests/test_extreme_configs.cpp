@@ -1,6 +1,6 @@
 // Extreme but valid configs: the baseline with values at (or next to) the edges of their
 // allowed ranges. Each must run through `life`, `run` and `step` with exit code 0 and finite
-// JSON (the output guard, engine/json_util.hpp, turns a NaN/Inf into an internal error with
+// JSON (the output guard, engine/util/json.hpp, turns a NaN/Inf into an internal error with
 // exit code 1, so exit 0 means every number written was finite).
 #include <algorithm>
 #include <cmath>

@@ -6,7 +6,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "engine/config.hpp"
+#include "engine/config/config.hpp"
 #include "models/failure_criteria.hpp"
 #include "models/model_error.hpp"
 #include "models/valve_linear.hpp"

@@ -1,4 +1,4 @@
-// Kaplan-Meier with Greenwood variance and the log-log band (engine/kaplan_meier), and the
+// Kaplan-Meier with Greenwood variance and the log-log band (engine/stats/kaplan_meier), and the
 // life statistics of a real run in summary.json (fields, finiteness, thread independence).
 #include <cmath>
 #include <filesystem>
@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
-#include "engine/kaplan_meier.hpp"
-#include "engine/summary.hpp"
+#include "engine/stats/kaplan_meier.hpp"
+#include "engine/run/summary.hpp"
 
 using namespace servolife;
 

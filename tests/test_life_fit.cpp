@@ -1,4 +1,4 @@
-// Weibull and lognormal maximum likelihood with right censoring (engine/life_fit): published
+// Weibull and lognormal maximum likelihood with right censoring (engine/stats/life_fit): published
 // MLEs, the score equations, closed forms, recovery of simulated parameters, Fisher vs
 // likelihood-ratio bounds, the zero-life mixture and the "not fitted" cases.
 #include <cmath>
@@ -10,9 +10,9 @@
 #include <catch2/catch.hpp>
 
 #include "distributions/goodness_of_fit.hpp"
-#include "engine/life_fit.hpp"
-#include "engine/life_fit_detail.hpp"
-#include "engine/random_streams.hpp"
+#include "engine/stats/life_fit.hpp"
+#include "engine/stats/life_fit_detail.hpp"
+#include "engine/mc/random_streams.hpp"
 
 using namespace servolife;
 

@@ -1,4 +1,4 @@
-// The fast paths of engine/life_evaluator against the direct evaluation they replace, bit for
+// The fast paths of engine/run/life_evaluator against the direct evaluation they replace, bit for
 // bit: per-sample factors scaled per class (filter cake, particle mass flow), the clamping
 // grid's cdf-edge test instead of a quantile per particle, and the lazily evaluated sticking
 // probability. The reference below is the per-sample model written out from the public model
@@ -18,10 +18,10 @@
 
 #include "distributions/cleanliness.hpp"
 #include "distributions/rosin_rammler_strata.hpp"
-#include "engine/config.hpp"
-#include "engine/model_setup.hpp"
-#include "engine/random_streams.hpp"
-#include "engine/run_setup.hpp"
+#include "engine/config/config.hpp"
+#include "engine/config/model_setup.hpp"
+#include "engine/mc/random_streams.hpp"
+#include "engine/run/run_setup.hpp"
 #include "models/clamping.hpp"
 #include "models/erosion.hpp"
 #include "models/failure_criteria.hpp"

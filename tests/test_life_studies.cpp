@@ -1,4 +1,4 @@
-// One-at-a-time studies of the life model (engine/sweep.hpp, elasticity.hpp,
+// One-at-a-time studies of the life model (engine/studies/sweep.hpp, elasticity.hpp,
 // requirement.hpp) with common random numbers: monotone sweeps in the oil class, analytic
 // elasticities, requirement inversion checked against an independent scan.
 #include <algorithm>
@@ -8,10 +8,10 @@
 #include <catch2/catch.hpp>
 
 #include "config_support.hpp"
-#include "engine/elasticity.hpp"
-#include "engine/input_error.hpp"
-#include "engine/requirement.hpp"
-#include "engine/sweep.hpp"
+#include "engine/studies/elasticity.hpp"
+#include "engine/util/input_error.hpp"
+#include "engine/studies/requirement.hpp"
+#include "engine/studies/sweep.hpp"
 #include "regex_support.hpp"
 
 using namespace servolife;

@@ -1,4 +1,4 @@
-// The Monte-Carlo life engine end to end (engine/life_evaluator, engine/run_setup): thread
+// The Monte-Carlo life engine end to end (engine/run/life_evaluator, engine/run/run_setup): thread
 // determinism, agreement with the deterministic life, convergence of the sampled integrals,
 // a case with a known life distribution, LHS/Sobol vs plain Monte Carlo, stopping targets.
 #include <catch2/catch.hpp>
@@ -15,11 +15,11 @@
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/poisson_distribution.hpp>
 
-#include "engine/config.hpp"
-#include "engine/model_setup.hpp"
-#include "engine/progress.hpp"
-#include "engine/run_setup.hpp"
-#include "engine/summary.hpp"
+#include "engine/config/config.hpp"
+#include "engine/config/model_setup.hpp"
+#include "engine/util/progress.hpp"
+#include "engine/run/run_setup.hpp"
+#include "engine/run/summary.hpp"
 #include "models/class_life.hpp"
 
 using namespace servolife;

@@ -232,7 +232,7 @@ TEST_CASE("an input error one rank alone finds ends the whole job with exit 2, n
 TEST_CASE("ranks that read another config or options are refused by name with exit 2", "[mpi]") {
   // MPMD: rank 0 and rank 1 are given different command lines, as a node with a stale copy
   // of the config (or another build) would run. Each field that differs is named, as the
-  // checkpoint's resume check names them (engine/checkpoint.hpp's RunIdentity).
+  // checkpoint's resume check names them (engine/mc/checkpoint.hpp's RunIdentity).
   const fs::path other = temp_path("mpi_other_config.toml");
   fs::copy_file(bad_config("Bv = 60.0 ", "Bv = 61.0 ", kUq), other,
                 fs::copy_options::overwrite_existing);

@@ -12,9 +12,9 @@
 #include <boost/math/distributions/normal.hpp>
 #include <catch2/catch.hpp>
 
-#include "engine/pipeline.hpp"
-#include "engine/progress.hpp"
-#include "engine/random_streams.hpp"
+#include "engine/mc/pipeline.hpp"
+#include "engine/util/progress.hpp"
+#include "engine/mc/random_streams.hpp"
 #include "lognormal_evaluator.hpp"
 
 using namespace servolife;

@@ -6,8 +6,8 @@
 
 #include <catch2/catch.hpp>
 
-#include "engine/random_streams.hpp"
-#include "engine/sampling_plan.hpp"
+#include "engine/mc/random_streams.hpp"
+#include "engine/mc/sampling_plan.hpp"
 
 using namespace servolife;
 

@@ -15,8 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
-#include "engine/report_markdown.hpp"
-#include "engine/report_samples.hpp"
+#include "engine/report/markdown.hpp"
+#include "engine/report/samples.hpp"
 #include "regex_support.hpp"
 #include "test_report_xml.hpp"
 

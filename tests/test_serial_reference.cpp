@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "bench/serial_reference.hpp"
-#include "engine/config.hpp"
-#include "engine/pipeline.hpp"
-#include "engine/run_setup.hpp"
+#include "engine/config/config.hpp"
+#include "engine/mc/pipeline.hpp"
+#include "engine/run/run_setup.hpp"
 
 using namespace servolife;
 

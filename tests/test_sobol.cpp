@@ -1,5 +1,5 @@
-// Sobol indices by the Saltelli design (engine/sobol.hpp) on the analytic models with exact
-// indices (engine/analytic_models.hpp): Ishigami and a linear additive model, with and without
+// Sobol indices by the Saltelli design (engine/studies/sobol.hpp) on the analytic models with exact
+// indices (engine/run/analytic_models.hpp): Ishigami and a linear additive model, with and without
 // an intrinsic noise W; bootstrap coverage; the keying of W by row; common random numbers;
 // thread-count determinism; output transforms.
 #include <cmath>
@@ -8,10 +8,10 @@
 
 #include <catch2/catch.hpp>
 
-#include "engine/analytic_models.hpp"
-#include "engine/input_error.hpp"
-#include "engine/random_streams.hpp"
-#include "engine/sobol.hpp"
+#include "engine/run/analytic_models.hpp"
+#include "engine/util/input_error.hpp"
+#include "engine/mc/random_streams.hpp"
+#include "engine/studies/sobol.hpp"
 
 using namespace servolife;
 
@@ -119,7 +119,7 @@ TEST_CASE("Ishigami indices within 0.02 at 2^14 base rows and 99 % intervals cov
 TEST_CASE("Ishigami with noise (2 + x1) Z: exact classical and fixed-history indices", "[sobol]") {
   const AnalyticConfig c = noisy_ishigami_config();
   const ExactIndices e = exact_indices(c);
-  // By hand (engine/analytic_models.hpp): h = 2 + x1, m = E h = 2, v = Var h = π²/3;
+  // By hand (engine/run/analytic_models.hpp): h = 2 + x1, m = E h = 2, v = Var h = π²/3;
   // V = 13.8446 + 4 + π²/3 = 21.1345; V1 = 4.3459, VT1 = 7.7196, V2 = 6.125, VT3 = 3.3737.
   const double v = std::numbers::pi * std::numbers::pi / 3.0;
   const double total = 13.844588 + 4.0 + v;

@@ -12,10 +12,10 @@
 #include <boost/random/uniform_int_distribution.hpp>
 #include <catch2/catch.hpp>
 
-#include "engine/config.hpp"
-#include "engine/random_streams.hpp"
-#include "engine/run_setup.hpp"
-#include "engine/sobol.hpp"
+#include "engine/config/config.hpp"
+#include "engine/mc/random_streams.hpp"
+#include "engine/run/run_setup.hpp"
+#include "engine/studies/sobol.hpp"
 
 using namespace servolife;
 

@@ -8,7 +8,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "engine/svg_plot.hpp"
+#include "engine/report/svg_plot.hpp"
 #include "regex_support.hpp"
 #include "test_report_xml.hpp"
 

@@ -14,7 +14,7 @@
 #include <catch2/catch.hpp>
 
 #include "cli_support.hpp"
-#include "engine/svg_plot.hpp"
+#include "engine/report/svg_plot.hpp"
 #include "test_report_xml.hpp"
 
 using namespace servolife::svg;

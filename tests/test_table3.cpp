@@ -4,8 +4,8 @@
 // physical quantities, 1 % on the lives.
 #include <catch2/catch.hpp>
 
-#include "engine/config.hpp"
-#include "engine/model_setup.hpp"
+#include "engine/config/config.hpp"
+#include "engine/config/model_setup.hpp"
 #include "models/class_life.hpp"
 
 using namespace servolife;

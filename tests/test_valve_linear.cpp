@@ -8,8 +8,8 @@
 #include <fmt/format.h>
 #include <catch2/catch.hpp>
 
-#include "engine/config.hpp"
-#include "engine/input_error.hpp"
+#include "engine/config/config.hpp"
+#include "engine/util/input_error.hpp"
 #include "models/valve_linear.hpp"
 
 #include "config_support.hpp"

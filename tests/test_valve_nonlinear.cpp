@@ -5,7 +5,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "engine/config.hpp"
+#include "engine/config/config.hpp"
 #include "models/failure_criteria.hpp"
 #include "models/valve_nonlinear.hpp"
 

@@ -11,9 +11,9 @@
 #include <string>
 #include <string_view>
 
-#include "engine/byte_io.hpp"
-#include "engine/checkpoint.hpp"
-#include "engine/sha256.hpp"
+#include "engine/util/byte_io.hpp"
+#include "engine/mc/checkpoint.hpp"
+#include "engine/util/sha256.hpp"
 
 namespace {
 

@@ -9,8 +9,8 @@
 #include <exception>
 #include <string_view>
 
-#include "engine/config.hpp"
-#include "engine/input_error.hpp"
+#include "engine/config/config.hpp"
+#include "engine/util/input_error.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

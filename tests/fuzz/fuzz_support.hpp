@@ -7,12 +7,12 @@
 #include <exception>
 #include <string>
 
-#include "engine/input_error.hpp"
-#include "engine/report_charts.hpp"
-#include "engine/report_html.hpp"
-#include "engine/report_inputs.hpp"
-#include "engine/report_markdown.hpp"
-#include "engine/report_studies.hpp"
+#include "engine/util/input_error.hpp"
+#include "engine/report/charts.hpp"
+#include "engine/report/html.hpp"
+#include "engine/report/inputs.hpp"
+#include "engine/report/markdown.hpp"
+#include "engine/report/studies.hpp"
 
 namespace servolife::fuzz {
 

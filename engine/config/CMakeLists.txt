@@ -1,0 +1,27 @@
+# engine/config/: The config: TOML reader and limits, section readers, overrides, cross-field validation,
+# uncertain inputs, derived values, model set-up.
+target_sources(servolife_engine PRIVATE
+  clamping.cpp
+  clamping.hpp
+  config.cpp
+  config.hpp
+  derived_params.cpp
+  derived_params.hpp
+  erosion.cpp
+  erosion.hpp
+  life.cpp
+  life.hpp
+  model_setup.cpp
+  model_setup.hpp
+  monte_carlo.cpp
+  monte_carlo.hpp
+  override.cpp
+  override.hpp
+  toml_limits.cpp
+  toml_limits.hpp
+  toml_reader.cpp
+  toml_reader.hpp
+  uncertain_inputs.cpp
+  uncertain_inputs.hpp
+  validate.cpp
+  valve.cpp)

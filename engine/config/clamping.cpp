@@ -1,0 +1,123 @@
+// Reading of [clamping] and its sub-tables. Keys carry their unit in the name when it is not
+// SI (clearance_um, hardness_sleeve_GPa, system_flow_L_min, ...); converted to SI here.
+#include "engine/config/clamping.hpp"
+
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "distributions/cleanliness.hpp"
+#include "engine/config/derived_params.hpp"
+#include "engine/config/toml_reader.hpp"
+#include "engine/util/units.hpp"
+#include "models/clamping.hpp"
+#include "models/filter_cake.hpp"
+
+namespace servolife {
+
+namespace {
+
+using namespace units;
+
+// A derived key left out (engine/config/derived_params.hpp): NaN until resolve_derived.
+constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+
+void read_geometry(const TableReader& g, ClampingParams& p) {
+  const auto pos = Range::positive();
+  p.clearance = g.number("clearance_um", "µm", pos) * kUm;
+  p.eccentricity = g.number("eccentricity_um", "µm", Range::non_negative()) * kUm;
+  if (!(p.eccentricity < p.clearance)) {
+    g.fail("eccentricity_um",
+           fmt::format("eccentricity {} µm must be below the clearance clearance_um = {} µm "
+                       "(the spool would touch the sleeve)",
+                       p.eccentricity / kUm, p.clearance / kUm));
+  }
+  // K above 100 is a fibre, not a particle; it also bounds the size grid d ≤ K (c + e).
+  p.aspect_ratio = g.number("aspect_ratio", "-", Range::closed(1.0, 100.0));
+  p.spool_diameter =
+      g.derived_number("spool_diameter_mm", "mm", pos, kDvFormula).value_or(kUnset) * kMm;
+  p.land_length = g.number("land_length_mm", "mm", pos) * kMm;
+}
+
+void read_materials(const TableReader& m, ClampingParams& p) {
+  // Physical: diamond's hardness is ~100 GPa; beyond 1000 GPa the GPa -> Pa product and
+  // Eqs. 33-39 overflow.
+  const auto pos = Range::open_closed(0.0, 1000.0);
+  p.hardness_sleeve = m.number("hardness_sleeve_GPa", "GPa", pos) * kGPa;
+  p.hardness_spool = m.number("hardness_spool_GPa", "GPa", pos) * kGPa;
+  p.crushing_stress = m.number("crushing_stress_GPa", "GPa", pos) * kGPa;
+  const double s = crushing_strain(p);
+  if (!(s < 1.0)) {
+    m.fail("crushing_stress_GPa",
+           fmt::format("crushing strain s = σ(HB1 + HB2)/(2·HB1·HB2) = {:.4g} must be below 1 "
+                       "(Eq. 37 divides by 1 - s): lower the crushing stress or raise the "
+                       "hardnesses",
+                       s));
+  }
+}
+
+void read_flow(const TableReader& f, ClampingParams& p) {
+  const auto pos = Range::positive();
+  p.viscosity = f.number("viscosity", "Pa·s", pos);
+  p.pressure_drop =
+      f.derived_number("pressure_drop_MPa", "MPa", pos, kPressureDropFormula).value_or(kUnset) *
+      kMPa;
+  p.system_flow = f.number("system_flow_L_min", "L/min", pos) * kLitrePerMin;
+}
+
+void read_filter_cake(const TableReader& c, ClampingParams& p) {
+  p.cake_void_fraction = c.number("void_fraction", "-", Range{0.0, 1.0, false, true});
+  p.cake_specific_resistance = c.number("specific_resistance", "m/kg", Range::positive());
+  p.cake_solids_density = c.number("solids_density", "kg/m³", Range::positive());
+}
+
+ModifiedLognormal read_particles(const TableReader& t, bool& fitted) {
+  fitted = t.boolean_or("fit_B", false);
+  if (!fitted) return ModifiedLognormal{t.number("B", "-", Range::open(0.0, 100.0))};
+  if (t.has("B")) t.fail("B", "give either B or fit_B = true, not both");
+  // Least-squares fit to the GJB420B (Table 2) shape; every class has the same shape (counts
+  // double per class), so the reference class 7 stands for all.
+  const auto counts = gjb420b_counts_per_100mL(GjbClass{7});
+  return ModifiedLognormal{fit_modified_lognormal_B(kGjbSizes, counts)};
+}
+
+}  // namespace
+
+ClampingConfig read_clamping(const TableReader& t) {
+  ClampingConfig c;
+  ClampingParams& p = c.params;
+  read_geometry(t.table("geometry"), p);
+  read_materials(t.table("materials"), p);
+  read_flow(t.table("flow"), p);
+  read_filter_cake(t.table("filter_cake"), p);
+  c.particles = read_particles(t.table("particles"), c.B_fitted);
+
+  // At least 10 nm: the grid's bin count (d_max/Δd) bounds each sample's work.
+  p.diameter_step = t.number("diameter_step_um", "µm", Range::closed(0.01, 10.0)) * kUm;
+  const std::string sum = t.text_or("diameter_sum", "grid", {"grid", "continuous"});
+  p.diameter_sum = sum == "continuous" ? DiameterSum::continuous : DiameterSum::grid;
+  p.clamping_coefficient = t.number("coefficient", "-", Range::non_negative());
+
+  return c;
+}
+
+void validate_clamping(const ClampingParams& p, const TableReader& t) {
+  const TableReader flow = t.table("flow");
+  const double eps = interception_efficiency(p);
+  if (!(eps <= 1.0)) {
+    flow.fail("system_flow_L_min",
+              fmt::format("ε = q0/(2·Qsys) = {:.4g} exceeds 1 (Eq. 42): the system flow must be at "
+                          "least half the clearance leakage q0 = {:.4g} L/min",
+                          eps, initial_leakage(p) / kLitrePerMin));
+  }
+  if (!(cake_saturation_flow(p) < initial_leakage(p))) {
+    t.table("filter_cake")
+        .fail("specific_resistance",
+              fmt::format("the saturated-cake flow p·A/(α·μ·L·ρ) = {:.4g} m³/s must be below the "
+                          "clearance leakage q0 = {:.4g} m³/s (Eq. 46 needs a positive "
+                          "deposition flow): raise the specific resistance",
+                          cake_saturation_flow(p), initial_leakage(p)));
+  }
+}
+
+}  // namespace servolife

@@ -1,0 +1,136 @@
+#pragma once
+// Statistics of a run's accumulated lives, distribution-free wherever possible.
+//
+// B-lives: B_p is the life by which a fraction p has failed, estimated by the order
+// statistic X_(k), k = ceil(n p). Censoring is Type I at the horizon H (all censored samples
+// survive past H), so every X_(k) with k <= failures is an exact observed order statistic and
+// X_(k) for k > failures is only known to exceed H: such a B-life is reported as null,
+// "censored". Bounds are order statistics X_(l), X_(u) with ranks from the binomial
+// distribution of B = #{X_i <= x_p} ~ Bin(n, p): P(X_(l) <= x_p <= X_(u)) = P(l <= B <= u-1),
+// each tail <= alpha/2 (boost::math::binomial_distribution quantile/cdf). This holds for any
+// continuous life distribution, so coverage >= the confidence level.
+// R(N) = 1 - F(N) with Clopper-Pearson exact bounds (boost find_{lower,upper}_bound_on_p).
+// The mean is of min(life, H) (restricted mean if anything is censored) with a normal
+// interval mean +- z se.
+// After the exact-storage cap the same estimators run on the quantile sketch: values then
+// carry the sketch's relative error (< relative_width; exact for the zero-life atom and any
+// value alone in its bin) and bounds use the bins' exact extents outward; R(N) then takes the
+// failure count's exact bracket from the sketch (Clopper-Pearson outward from it).
+// life_quantile() is the one B-life estimator: life.b*, the convergence trace, the progress
+// line and the B10 stopping rule all call it.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "engine/stats/accumulator.hpp"
+
+namespace servolife {
+
+// Ranks of a distribution-free interval for the p-quantile from n ordered values (1-based).
+struct OrderStatisticRanks {
+  std::uint64_t point = 0;  // ceil(n p), at least 1
+  std::uint64_t lower = 0;  // 0: no lower bound (X_(0) = 0)
+  std::uint64_t upper = 0;  // n + 1: no upper bound
+  double coverage = 0.0;    // exact P(l <= B <= u - 1) for a continuous distribution
+  bool operator==(const OrderStatisticRanks&) const = default;
+};
+OrderStatisticRanks quantile_ranks(std::uint64_t n, double p, double confidence);
+
+struct ProportionInterval {
+  double estimate = 0.0;
+  double lower = 0.0;
+  double upper = 1.0;
+};
+// Clopper-Pearson two-sided interval for a binomial proportion (successes out of trials).
+ProportionInterval clopper_pearson(std::uint64_t trials, std::uint64_t successes,
+                                   double confidence);
+
+struct LifeQuantile {
+  double p = 0.0;
+  std::optional<double> value;  // nullopt: beyond the horizon ("censored") or no samples
+  std::optional<double> lower;  // nullopt: the data give no lower bound (only 0)
+  std::optional<double> upper;  // nullopt: beyond the horizon or no upper bound
+  bool censored = false;        // the estimate lies beyond the horizon
+  bool upper_censored = false;  // the upper bound lies beyond the horizon
+  OrderStatisticRanks ranks;
+  bool from_sketch = false;  // values from the sketch (relative error < sketch width)
+  bool operator==(const LifeQuantile&) const = default;
+};
+
+struct ReliabilityPoint {
+  double flights = 0.0;
+  double failures = 0.0;             // failures with life <= flights (sketch: interpolated)
+  std::uint64_t failures_lower = 0;  // exact bracket of that count (equal when exact)
+  std::uint64_t failures_upper = 0;
+  std::optional<ProportionInterval> reliability;  // nullopt beyond the horizon
+};
+
+struct ModeShare {
+  FailureMode mode = FailureMode::none;
+  std::uint64_t count = 0;
+  ProportionInterval share;  // of all samples
+};
+
+struct StatisticsSettings {
+  double confidence = 0.90;  // two-sided level of every interval
+  std::vector<double> b_levels{0.01, 0.10, 0.50};
+  std::vector<double> reliability_grid;  // flights
+};
+
+struct LifeStatistics {
+  std::uint64_t samples = 0;
+  std::uint64_t failures = 0;
+  std::uint64_t censored = 0;
+  double horizon = 0.0;
+  double confidence = 0.0;
+  double mean = 0.0;  // of min(life, H)
+  double sd = 0.0;
+  double se = 0.0;
+  double mean_lower = 0.0;
+  double mean_upper = 0.0;
+  bool mean_restricted = false;        // something censored: the mean is a lower bound of E[life]
+  bool exact_quantiles = true;         // false: quantiles and R(N) from the sketch
+  double sketch_relative_width = 0.0;  // the sketch's stated accuracy (when !exact_quantiles)
+  std::vector<LifeQuantile> b_lives;
+  std::vector<ReliabilityPoint> reliability;
+  std::array<ModeShare, 2> modes{};  // erosion, clamping
+};
+
+// The B-life of level p in s (p must be one of s's levels: std::logic_error otherwise).
+const LifeQuantile& b_life_at(const LifeStatistics& s, double p);
+
+// Full statistics (sorts a copy of the stored lives when exact).
+LifeStatistics compute_statistics(const Accumulator& acc, const StatisticsSettings& settings = {});
+
+// The B-life of level p of the samples accumulated so far, with its distribution-free bounds:
+// the exact order statistics while every failure life is stored (the zero lives included;
+// found through the sketch's bins and a selection among the stored lives of one bin, O(n), no
+// sort), the sketch's values and extents past the exact-storage cap (from_sketch). The one
+// estimator of life.b*, the convergence trace, run's progress line and the B10 stopping rule.
+LifeQuantile life_quantile(const Accumulator& acc, double p, double confidence);
+
+// Quantile from the accumulator's sketch only (for comparisons and benchmarks).
+LifeQuantile sketch_quantile(const Accumulator& acc, double p, double confidence);
+
+// Quantile from sorted failure lives (ascending), n samples in all (the rest censored at H).
+LifeQuantile sorted_quantile(std::span<const double> sorted_failures, std::uint64_t n,
+                             double horizon, double p, double confidence);
+
+// One point of the convergence trace (mean with its interval, B10 with its bounds).
+struct TracePoint {
+  std::uint64_t samples = 0;
+  double mean = 0.0;
+  double se = 0.0;
+  double mean_lower = 0.0;
+  double mean_upper = 0.0;
+  LifeQuantile b10;
+  bool operator==(const TracePoint&) const = default;
+};
+TracePoint trace_point(const Accumulator& acc, double confidence);
+
+// Normal two-sided critical value z_{(1+confidence)/2} (boost::math::normal).
+double normal_critical_value(double confidence);
+
+}  // namespace servolife

@@ -1,0 +1,1 @@
+// Fixture: a file directly in engine/, in no folder.
