@@ -15,7 +15,7 @@ if(SERVOLIFE_MPI)
   target_compile_definitions(servolife_engine PUBLIC SERVOLIFE_MPI=1 OMPI_SKIP_MPICXX=1
                              MPICH_SKIP_MPICXX=1)
 endif()
-foreach(folder util stats config mc run deterministic studies report)
+foreach(folder util toml stats config mc run deterministic studies report)
   add_subdirectory(${folder})
 endforeach()
 

@@ -11,7 +11,7 @@
 #include "engine/config/config.hpp"
 #include "engine/util/input_error.hpp"
 #include "engine/util/sha256.hpp"
-#include "engine/config/toml_reader.hpp"
+#include "engine/toml/reader.hpp"
 
 #include "config_support.hpp"
 

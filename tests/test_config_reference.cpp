@@ -16,7 +16,7 @@
 
 #include "cli_support.hpp"
 #include "distributions/parameter_distribution.hpp"
-#include "engine/config/toml_reader.hpp"
+#include "engine/toml/reader.hpp"
 #include "engine/config/uncertain_inputs.hpp"
 
 using nlohmann::json;

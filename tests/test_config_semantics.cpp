@@ -1,4 +1,4 @@
-// Keys the configured life model does not read (engine/config/toml_reader.hpp: life_model_use): an
+// Keys the configured life model does not read (engine/toml/reader.hpp: life_model_use): an
 // uncertain input or a study path (sweep, elasticity, require) that names one is refused with
 // the model choice that makes it inert, instead of giving bit-identical results.
 #include <string>
@@ -9,7 +9,7 @@
 #include "config_support.hpp"
 #include "engine/config/override.hpp"
 #include "engine/util/input_error.hpp"
-#include "engine/config/toml_reader.hpp"
+#include "engine/toml/reader.hpp"
 
 using namespace servolife;
 using servolife::test::override_error;

@@ -13,7 +13,7 @@
 #include "engine/config/override.hpp"
 #include "engine/config/derived_params.hpp"
 #include "engine/run/life_evaluator.hpp"
-#include "engine/config/toml_reader.hpp"
+#include "engine/toml/reader.hpp"
 #include "engine/config/uncertain_inputs.hpp"
 
 using namespace servolife;

@@ -1,4 +1,4 @@
-// The read record is right (engine/config/toml_reader.hpp: life_model_use): over every numeric key of
+// The read record is right (engine/toml/reader.hpp: life_model_use): over every numeric key of
 // the shipped life configs, a key the life model reads changes the Monte-Carlo lives when it
 // is perturbed (by more than 1e-9 relative in a life, or a failure count or mode), and a key it
 // says is inert changes none of them beyond rounding (1e-13 relative). Keys of [monte_carlo] and
@@ -18,7 +18,7 @@
 #include "engine/config/override.hpp"
 #include "engine/util/input_error.hpp"
 #include "engine/studies/sweep.hpp"
-#include "engine/config/toml_reader.hpp"
+#include "engine/toml/reader.hpp"
 
 using namespace servolife;
 

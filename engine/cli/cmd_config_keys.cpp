@@ -18,7 +18,7 @@
 #include "distributions/parameter_distribution.hpp"
 #include "engine/cli/cli.hpp"
 #include "engine/config/config.hpp"
-#include "engine/config/toml_reader.hpp"
+#include "engine/toml/reader.hpp"
 #include "engine/config/uncertain_inputs.hpp"
 
 namespace servolife {

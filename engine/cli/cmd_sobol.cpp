@@ -17,7 +17,7 @@
 #include "engine/run/run_setup.hpp"
 #include "engine/studies/sobol.hpp"
 #include "engine/studies/study_output.hpp"
-#include "engine/config/toml_limits.hpp"
+#include "engine/toml/limits.hpp"
 #include "engine/util/version.hpp"
 
 namespace servolife {

@@ -1,4 +1,4 @@
-# engine/config/: The config: TOML reader and limits, section readers, overrides, cross-field validation,
+# engine/config/: The config: the section readers, overrides, cross-field validation,
 # uncertain inputs, derived values, model set-up.
 target_sources(servolife_engine PRIVATE
   clamping.cpp
@@ -17,10 +17,6 @@ target_sources(servolife_engine PRIVATE
   monte_carlo.hpp
   override.cpp
   override.hpp
-  toml_limits.cpp
-  toml_limits.hpp
-  toml_reader.cpp
-  toml_reader.hpp
   uncertain_inputs.cpp
   uncertain_inputs.hpp
   validate.cpp

@@ -8,7 +8,7 @@
 
 #include "distributions/cleanliness.hpp"
 #include "engine/config/derived_params.hpp"
-#include "engine/config/toml_reader.hpp"
+#include "engine/toml/reader.hpp"
 #include "engine/util/units.hpp"
 #include "models/clamping.hpp"
 #include "models/filter_cake.hpp"

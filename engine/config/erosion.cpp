@@ -15,7 +15,7 @@
 
 #include "distributions/cleanliness.hpp"
 #include "engine/config/derived_params.hpp"
-#include "engine/config/toml_reader.hpp"
+#include "engine/toml/reader.hpp"
 #include "engine/util/units.hpp"
 
 namespace servolife {

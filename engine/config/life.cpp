@@ -6,8 +6,8 @@
 
 #include "distributions/cleanliness.hpp"
 #include "engine/config/derived_params.hpp"
-#include "engine/config/toml_limits.hpp"
-#include "engine/config/toml_reader.hpp"
+#include "engine/toml/limits.hpp"
+#include "engine/toml/reader.hpp"
 
 namespace servolife {
 

@@ -5,8 +5,8 @@
 
 #include <fmt/format.h>
 
-#include "engine/config/toml_limits.hpp"
-#include "engine/config/toml_reader.hpp"
+#include "engine/toml/limits.hpp"
+#include "engine/toml/reader.hpp"
 
 namespace servolife {
 

@@ -8,8 +8,8 @@
 #include <fmt/format.h>
 
 #include "engine/util/input_error.hpp"
-#include "engine/config/toml_limits.hpp"
-#include "engine/config/toml_reader.hpp"
+#include "engine/toml/limits.hpp"
+#include "engine/toml/reader.hpp"
 #include "engine/config/uncertain_inputs.hpp"
 
 namespace servolife {

@@ -8,7 +8,7 @@
 #include "engine/config/monte_carlo.hpp"
 #include "engine/config/derived_params.hpp"
 #include "engine/util/input_error.hpp"
-#include "engine/config/toml_limits.hpp"
+#include "engine/toml/limits.hpp"
 #include "engine/util/units.hpp"
 
 namespace servolife {

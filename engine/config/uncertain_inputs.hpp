@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "distributions/parameter_distribution.hpp"
-#include "engine/config/toml_reader.hpp"
+#include "engine/toml/reader.hpp"
 #include "models/class_life.hpp"
 #include "models/trajectory.hpp"
 

@@ -12,7 +12,7 @@
 #include "engine/config/erosion.hpp"
 #include "engine/util/input_error.hpp"
 #include "engine/config/model_setup.hpp"
-#include "engine/config/toml_reader.hpp"
+#include "engine/toml/reader.hpp"
 #include "engine/config/uncertain_inputs.hpp"
 #include "engine/util/units.hpp"
 #include "models/clamping.hpp"

@@ -6,7 +6,7 @@
 
 #include "engine/config/config.hpp"
 #include "engine/config/derived_params.hpp"
-#include "engine/config/toml_reader.hpp"
+#include "engine/toml/reader.hpp"
 #include "models/step_metrics.hpp"
 
 namespace servolife {

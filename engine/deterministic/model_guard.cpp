@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 
 #include "engine/util/input_error.hpp"
-#include "engine/config/toml_reader.hpp"
+#include "engine/toml/reader.hpp"
 
 namespace servolife {
 

@@ -11,7 +11,7 @@
 #include "engine/util/input_error.hpp"
 #include "engine/mc/random_streams.hpp"
 #include "engine/util/sha256.hpp"
-#include "engine/config/toml_reader.hpp"
+#include "engine/toml/reader.hpp"
 
 namespace servolife {
 

@@ -1,4 +1,4 @@
-#include "engine/config/toml_reader.hpp"
+#include "engine/toml/reader.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "engine/util/input_error.hpp"
-#include "engine/config/toml_limits.hpp"
+#include "engine/toml/limits.hpp"
 
 namespace servolife {
 

@@ -1,4 +1,4 @@
-#include "engine/config/toml_limits.hpp"
+#include "engine/toml/limits.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
