@@ -317,6 +317,10 @@ TEST_CASE("mutants of configs/paper-table3.toml are refused by run, step and lif
   check_config("paper-table3.toml", {"run", "step", "life"});
 }
 
+TEST_CASE("mutants of configs/example-my-valve.toml are refused by run, step and life") {
+  check_config("example-my-valve.toml", {"run", "step", "life"});
+}
+
 TEST_CASE("mutants of the analytic configs are refused by sobol") {
   check_config("ishigami.toml", {"sobol"});
   check_config("linear.toml", {"sobol"});
@@ -324,8 +328,9 @@ TEST_CASE("mutants of the analytic configs are refused by sobol") {
 
 TEST_CASE("every shipped config has mutants of every kind") {
   std::size_t total = 0;
-  const std::vector<std::string> covered = {"baseline.toml", "uq-baseline.toml",
-                                            "paper-table3.toml", "ishigami.toml", "linear.toml"};
+  const std::vector<std::string> covered = {"baseline.toml",      "uq-baseline.toml",
+                                            "paper-table3.toml",  "example-my-valve.toml",
+                                            "ishigami.toml",      "linear.toml"};
   for (const auto& entry : fs::directory_iterator(fs::path(kSource) / "configs")) {
     if (entry.path().extension() != ".toml") continue;
     INFO("a new shipped config needs its TEST_CASE above: " << entry.path().filename().string());
