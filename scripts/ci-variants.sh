@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# CI variants beyond the Release suite (README "Robustness"), each in its own build directory
+# CI variants beyond the Release suite (docs/testing.md), each in its own build directory
 # and building only the targets it needs; .ci/run runs all three after the Release suite:
 #   asan   clang build (-O1, line tables) with -fsanitize=address,undefined
 #          -fno-sanitize-recover: the whole test suite except the tests labelled "long"
@@ -120,7 +120,7 @@ run_fuzz() {
 # tsan and fuzz together (the default, and CI): libFuzzer is one process, so its FUZZ_SECONDS
 # of wall time run beside the tsan build and programs instead of after them: the variants
 # finish ~40 s sooner on 2 cores, and the fuzzer gets a fair share of them (about two thirds
-# of a core, so fewer inputs than alone: README "Robustness"). Its log is printed when it ends.
+# of a core, so fewer inputs than alone: docs/testing.md). Its log is printed when it ends.
 run_tsan_beside_fuzz() {
   local log=$root/build-asan/fuzz.log
   mkdir -p "$root/build-asan"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A Slurm batch script for one servolife run over several nodes (README "Running on a
+# A Slurm batch script for one servolife run over several nodes (docs/running.md "Running on a
 # cluster"). Submit from the repository root after building with -DSERVOLIFE_MPI=ON:
 #   sbatch scripts/slurm-servolife.sh configs/uq-baseline.toml out/uq-cluster [more run options]
 # One MPI rank per node, every core of the node in that rank's oneTBB pipeline. Rank 0

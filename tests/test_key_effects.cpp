@@ -176,7 +176,8 @@ void check_config(const std::string& file) {
 
 TEST_CASE("Every key the life model reads moves the lives, every inert key moves none",
           "[semantics][slow]") {
-  for (const char* name : {"baseline.toml", "uq-baseline.toml", "paper-table3.toml"}) {
+  for (const char* name :
+       {"baseline.toml", "uq-baseline.toml", "paper-table3.toml", "example-my-valve.toml"}) {
     check_config(std::string(SERVOLIFE_SOURCE_DIR) + "/configs/" + name);
   }
 }
