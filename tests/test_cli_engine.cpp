@@ -271,8 +271,9 @@ TEST_CASE("run: sampled inputs that can break a cross-field condition are reject
           "[cli]") {
   // An eccentricity up to 3.5 µm against the 3 µm baseline clearance: some samples would have
   // e1 >= h, which the clamping model cannot evaluate. The upper end of the sampled range is
-  // checked when the config is read (engine/config/validate.cpp), so no sample runs and the message
-  // names the input's line, the value at the end of its range and the condition.
+  // checked when the config is read (engine/config/model_conditions.cpp), so no sample runs
+  // and the message names the input's line, the value at the end of its range and the
+  // condition.
   const std::string config =
       bad_config("[contamination]",
                  "[[uncertainty.parameter]]\npath = \"clamping.geometry.eccentricity_um\"\n"
@@ -281,7 +282,7 @@ TEST_CASE("run: sampled inputs that can break a cross-field condition are reject
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.err, Catch::Contains("bad.toml:") &&
                         Catch::Contains("\"clamping.geometry.eccentricity_um\" = 3.5 µm") &&
-                        Catch::Contains("must be below the clearance 3 µm"));
+                        Catch::Contains("must be below the clearance h = 3 µm"));
 }
 
 // ---- Run directories: another run's files, the lock, temporaries, interrupted states ----

@@ -42,7 +42,7 @@ TEST_CASE("An override is validated like input", "[override]") {
   CHECK_THAT(range, Catch::StartsWith("life.trajectory.start_class = 20: "));
   CHECK_THAT(range, Catch::Contains("key 'life.trajectory.start_class'"));
   CHECK_THAT(range, Catch::Contains("value 20 is out of range; allowed: [0, 12]"));
-  // Cross-field check (validate.cpp): Ka must exceed Km = 15.
+  // Cross-field condition (engine/config/model_conditions.cpp): Ka must exceed Km = 15.
   CHECK_THAT(override_error(base, "valve.torque_motor.Ka", 10.0),
              Catch::Contains("Ka = 10 N·m/rad must exceed Km = 15 N·m/rad"));
   // An integer key given a fraction.
@@ -76,7 +76,7 @@ TEST_CASE("An uncertain input is fixed at the value, checked against its range",
   // below min_class = 4 (configs/uq-baseline.toml), so a start class of 3 is refused.
   const std::string below = override_error(base, "life.trajectory.start_class", 3);
   CHECK_THAT(below, Catch::StartsWith("life.trajectory.start_class = 3: "));
-  CHECK_THAT(below, Catch::Contains("start class 3 outside [4, 12]"));
+  CHECK_THAT(below, Catch::Contains("start class 3 is below min_class 4"));
   CHECK(override_error(base, "life.trajectory.start_class", 4).empty());
   // A sampled class is rounded, but a fixed one must be whole.
   CHECK_THAT(override_error(base, "life.trajectory.start_class", 4.5),

@@ -11,6 +11,8 @@ target_sources(servolife_engine PRIVATE
   erosion.hpp
   life.cpp
   life.hpp
+  model_conditions.cpp
+  model_conditions.hpp
   model_setup.cpp
   model_setup.hpp
   monte_carlo.cpp
@@ -23,5 +25,4 @@ target_sources(servolife_engine PRIVATE
   toml_reader.hpp
   uncertain_inputs.cpp
   uncertain_inputs.hpp
-  validate.cpp
   valve.cpp)

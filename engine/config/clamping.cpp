@@ -4,14 +4,11 @@
 
 #include <limits>
 
-#include <fmt/format.h>
-
 #include "distributions/cleanliness.hpp"
 #include "engine/config/derived_params.hpp"
 #include "engine/config/toml_reader.hpp"
 #include "engine/util/units.hpp"
 #include "models/clamping.hpp"
-#include "models/filter_cake.hpp"
 
 namespace servolife {
 
@@ -26,12 +23,6 @@ void read_geometry(const TableReader& g, ClampingParams& p) {
   const auto pos = Range::positive();
   p.clearance = g.number("clearance_um", "µm", pos) * kUm;
   p.eccentricity = g.number("eccentricity_um", "µm", Range::non_negative()) * kUm;
-  if (!(p.eccentricity < p.clearance)) {
-    g.fail("eccentricity_um",
-           fmt::format("eccentricity {} µm must be below the clearance clearance_um = {} µm "
-                       "(the spool would touch the sleeve)",
-                       p.eccentricity / kUm, p.clearance / kUm));
-  }
   // K above 100 is a fibre, not a particle; it also bounds the size grid d ≤ K (c + e).
   p.aspect_ratio = g.number("aspect_ratio", "-", Range::closed(1.0, 100.0));
   p.spool_diameter =
@@ -46,14 +37,6 @@ void read_materials(const TableReader& m, ClampingParams& p) {
   p.hardness_sleeve = m.number("hardness_sleeve_GPa", "GPa", pos) * kGPa;
   p.hardness_spool = m.number("hardness_spool_GPa", "GPa", pos) * kGPa;
   p.crushing_stress = m.number("crushing_stress_GPa", "GPa", pos) * kGPa;
-  const double s = crushing_strain(p);
-  if (!(s < 1.0)) {
-    m.fail("crushing_stress_GPa",
-           fmt::format("crushing strain s = σ(HB1 + HB2)/(2·HB1·HB2) = {:.4g} must be below 1 "
-                       "(Eq. 37 divides by 1 - s): lower the crushing stress or raise the "
-                       "hardnesses",
-                       s));
-  }
 }
 
 void read_flow(const TableReader& f, ClampingParams& p) {
@@ -99,25 +82,6 @@ ClampingConfig read_clamping(const TableReader& t) {
   p.clamping_coefficient = t.number("coefficient", "-", Range::non_negative());
 
   return c;
-}
-
-void validate_clamping(const ClampingParams& p, const TableReader& t) {
-  const TableReader flow = t.table("flow");
-  const double eps = interception_efficiency(p);
-  if (!(eps <= 1.0)) {
-    flow.fail("system_flow_L_min",
-              fmt::format("ε = q0/(2·Qsys) = {:.4g} exceeds 1 (Eq. 42): the system flow must be at "
-                          "least half the clearance leakage q0 = {:.4g} L/min",
-                          eps, initial_leakage(p) / kLitrePerMin));
-  }
-  if (!(cake_saturation_flow(p) < initial_leakage(p))) {
-    t.table("filter_cake")
-        .fail("specific_resistance",
-              fmt::format("the saturated-cake flow p·A/(α·μ·L·ρ) = {:.4g} m³/s must be below the "
-                          "clearance leakage q0 = {:.4g} m³/s (Eq. 46 needs a positive "
-                          "deposition flow): raise the specific resistance",
-                          cake_saturation_flow(p), initial_leakage(p)));
-  }
 }
 
 }  // namespace servolife

@@ -15,12 +15,8 @@ struct ClampingConfig {
 };
 
 // Reads [clamping], [clamping.geometry], [clamping.materials], [clamping.flow],
-// [clamping.filter_cake] and [clamping.particles]; converts to SI; checks ranges and the
-// within-section relations (e1 < h, crushing strain s < 1). Derived keys left out are NaN.
+// [clamping.filter_cake] and [clamping.particles]; converts to SI; checks ranges (e1 < h and
+// s < 1 are rows of engine/config/model_conditions.hpp). Derived keys left out are NaN.
 ClampingConfig read_clamping(const TableReader& t);
-
-// The relations that need the derived Dv and Δp (validate, after resolve_derived): ε <= 1 and
-// a positive cake deposition flow. `t` is [clamping].
-void validate_clamping(const ClampingParams& p, const TableReader& t);
 
 }  // namespace servolife

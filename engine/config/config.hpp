@@ -72,11 +72,13 @@ Demand read_demand(const TableReader& t);
 FailureCriteria read_criteria(const TableReader& t);
 SolverSettings read_solver(const TableReader& t);
 
-// Cross-field checks (Ka > Km, a stable linear model, ...). `reader` locates keys for messages.
+// The cross-field conditions of engine/config/model_conditions.hpp (Ka > Km, e1 < h, a stable
+// linear model, ...) on the fixed values: the first violated row's message at its key's
+// file:line (`reader` locates keys). Run after resolve_derived.
 void validate(const Config& config, const TableReader& reader);
-// The same cross-field checks for every valve the uncertain inputs can sample: each condition
-// is checked at the corners of its inputs' sampled ranges (their quantiles at the clamped ends
-// of u). Throws InputError naming the input's file:line, the corner values and the condition.
+// The same rows for every valve the uncertain inputs can sample: each row is checked at the
+// corners of its inputs' sampled ranges (their quantiles at the clamped ends of u). Throws
+// InputError naming the input's file:line, the corner values and the row's message.
 struct UncertainInput;
 void validate_sampled_inputs(const Config& config, const std::vector<UncertainInput>& inputs);
 

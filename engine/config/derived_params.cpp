@@ -8,6 +8,7 @@
 
 #include "engine/config/config.hpp"
 #include "engine/util/input_error.hpp"
+#include "engine/config/model_conditions.hpp"
 #include "engine/config/model_setup.hpp"
 #include "engine/config/uncertain_inputs.hpp"
 #include "models/valve_nonlinear.hpp"
@@ -127,6 +128,7 @@ std::vector<DerivedValue> resolve_derived(Config& c) {
 
 SampleModel nominal_sample_model(const Config& c, const std::vector<UncertainInput>& inputs) {
   SampleModel s{degradation_model(c), c.life.trajectory};
+  s.conditions = conditions_of(inputs);
   const auto uncertain = [&](std::string_view path) {
     return std::any_of(inputs.begin(), inputs.end(),
                        [&](const UncertainInput& in) { return in.definition->path == path; });

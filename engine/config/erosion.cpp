@@ -115,18 +115,13 @@ Eq32Params read_eq32(const TableReader& t) {
   return g;
 }
 
-PilotGainModel make_eq32_checked(const TableReader& t, const Eq32Params& g) {
-  try {
-    // p1 only scales Eq. 32 (the checks below concern e0); a derived p1 is set later.
-    Eq32Params scaled = g;
-    if (std::isnan(g.p1)) scaled.p1 = 1.0;
-    PilotGainModel m = make_eq32_gain(scaled);
-    m.eq32.p1 = g.p1;
-    return m;
-  } catch (const std::invalid_argument& e) {
-    // Everything but e0 is range-checked on reading, so what is left concerns e0.
-    t.fail("e0_mm", e.what());
-  }
+// Every value is range-checked on reading; e0 against B, c and the flank angle is a row of
+// engine/config/model_conditions.cpp (checked once a derived p1 is set).
+PilotGainModel eq32_gain(const Eq32Params& g) {
+  PilotGainModel m;
+  m.kind = PilotGainKind::eq32;
+  m.eq32 = g;
+  return m;
 }
 
 PilotGainModel read_curve(const TableReader& t) {
@@ -194,7 +189,7 @@ PilotGainModel read_pilot_gain(const TableReader& t) {
       model, t.line_of("model"), model);
   if (const auto e = t.optional_table("eq32")) {
     const TableReader r = model == "eq32" ? *e : e->not_in_life_model(unused);
-    eq32 = make_eq32_checked(r, read_eq32(r));
+    eq32 = eq32_gain(read_eq32(r));
   }
   if (const auto c = t.optional_table("curve")) {
     curve = read_curve(model == "curve" ? *c : c->not_in_life_model(unused));
@@ -206,15 +201,6 @@ PilotGainModel read_pilot_gain(const TableReader& t) {
   if (!curve) t.fail("model", "model = \"curve\" needs a [pilot_gain.curve] table");
   if (eq32) curve->eq32 = eq32->eq32;  // kept for Fig. 10 (`servolife curves ... gain`)
   return *curve;
-}
-
-void validate_jet(const ErosionParams& p, const TableReader& jet) {
-  if (!(p.outlet_pressure < p.inlet_pressure)) {
-    jet.fail("outlet_pressure_MPa",
-             fmt::format("outlet pressure {} MPa must be below inlet_pressure_MPa = {} MPa (the "
-                         "jet is driven by pi - pout)",
-                         p.outlet_pressure / kMPa, p.inlet_pressure / kMPa));
-  }
 }
 
 }  // namespace servolife

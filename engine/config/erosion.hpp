@@ -14,13 +14,10 @@ class TableReader;
 // size that is a GJB420B size). Derived keys left out are NaN until resolve_derived.
 ErosionParams read_erosion(const TableReader& t);
 
-// pout < pi, once the derived pressures are set (validate). `jet` is [erosion.jet].
-void validate_jet(const ErosionParams& p, const TableReader& jet);
-
 // Reads [pilot_gain] (model = "eq32" | "curve"), [pilot_gain.eq32] and [pilot_gain.curve]
 // (each optional unless selected; read and checked when present). Checks that the curve is
-// monotone (Le from 0 strictly increasing, kp strictly decreasing) and that Eq. 32 decreases
-// from e0 on.
+// monotone (Le from 0 strictly increasing, kp strictly decreasing); that Eq. 32 decreases from
+// e0 on is a row of engine/config/model_conditions.cpp.
 PilotGainModel read_pilot_gain(const TableReader& t);
 
 }  // namespace servolife

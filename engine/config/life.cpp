@@ -51,14 +51,6 @@ TrajectoryParams read_trajectory(const TableReader& t) {
   const std::string kind = t.text("kind", {"progressive", "list", "markov"});
   p.flights_per_interval = t.number("flights_per_interval", "flights", Range::at_least(1.0));
   p.horizon = t.number("horizon_flights", "flights", Range::closed(1.0, 1e12));
-  if (p.horizon / p.flights_per_interval > kMaxIntervals) {
-    t.fail("horizon_flights",
-           fmt::format("horizon_flights / flights_per_interval = {} / {} = {:.4g} intervals; at "
-                       "most {:g} allowed (each sample walks them one by one): raise "
-                       "flights_per_interval or lower the horizon",
-                       p.horizon, p.flights_per_interval, p.horizon / p.flights_per_interval,
-                       kMaxIntervals));
-  }
   if (kind == "list") {
     p.kind = TrajectoryKind::list;
     const std::vector<double> classes = t.numbers("classes", "class", Range::closed(-2, 12));
@@ -72,10 +64,6 @@ TrajectoryParams read_trajectory(const TableReader& t) {
   }
   p.start_class = read_class(t, "start_class");
   p.max_class = t.has("max_class") ? read_class(t, "max_class") : kGjbMaxCode;
-  if (p.max_class < p.start_class) {
-    t.fail("max_class", fmt::format("max_class {} is below start_class {}", class_name(p.max_class),
-                                    class_name(p.start_class)));
-  }
   p.reset_every = t.integer_or<int>("reset_every_intervals", 0, Range::at_least(0), "intervals");
   p.reset_class = t.has("reset_class") ? read_class(t, "reset_class") : p.start_class;
   if (kind == "progressive") {
@@ -85,13 +73,7 @@ TrajectoryParams read_trajectory(const TableReader& t) {
     p.kind = TrajectoryKind::markov;
     p.p_up = t.number("p_up", "-", Range::closed(0.0, 1.0));
     p.p_down = t.number("p_down", "-", Range::closed(0.0, 1.0));
-    if (p.p_up + p.p_down > 1.0) {
-      t.fail("p_down", fmt::format("p_up + p_down = {:.15g} exceeds 1 (p_up = {}, p_down = {}: "
-                                   "they are probabilities of exclusive moves)",
-                                   p.p_up + p.p_down, p.p_up, p.p_down));
-    }
     p.min_class = t.has("min_class") ? read_class(t, "min_class") : kGjbMinCode;
-    if (p.min_class > p.start_class) t.fail("min_class", "min_class is above start_class");
   }
   return p;
 }

@@ -26,6 +26,9 @@ struct SampleModel {
   double eccentricity_fraction = std::numeric_limits<double>::quiet_NaN();
   // Derived parameters recomputed from the sample's primaries (engine/config/derived_params.hpp).
   std::vector<const DerivedDefinition*> rederived{};
+  // The rows of model_conditions() a sample must be checked against (a ConditionMask,
+  // engine/config/model_conditions.hpp): all unless nominal_sample_model narrows them.
+  std::uint32_t conditions = ~std::uint32_t{0};
 };
 
 // Apply derived inputs after every sampled value is in place (eccentricity_fraction, then the

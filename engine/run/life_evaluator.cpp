@@ -17,6 +17,7 @@
 #include "distributions/rosin_rammler.hpp"
 #include "distributions/rosin_rammler_strata.hpp"
 #include "engine/config/derived_params.hpp"
+#include "engine/config/model_conditions.hpp"
 #include "engine/mc/random_streams.hpp"
 #include "models/clamping.hpp"
 #include "models/failure_criteria.hpp"
@@ -40,28 +41,6 @@ bool is_group(const UncertainInput& in, InputGroup g) {
 std::pair<double, double> kp_crit_coefficients(const DegradationModel& m) {
   const double a = kp_crit_static(m.valve, m.demand, m.criteria, 0.0);
   return {a, kp_crit_static(m.valve, m.demand, m.criteria, 1.0) - a};
-}
-
-// Cross-field conditions a sampled model must meet (single values are range-checked against
-// each key's allowed range when the config is loaded).
-std::string invalid_reason(const SampleModel& m) {
-  const auto& c = m.degradation.clamping;
-  const auto& v = m.degradation.valve;
-  if (!(c.eccentricity < c.clearance)) {
-    return fmt::format("eccentricity {} m is not below the clearance {} m", c.eccentricity,
-                       c.clearance);
-  }
-  if (!(crushing_strain(c) < 1.0)) {
-    return fmt::format("crushing strain s = {} >= 1 (crushing stress too high for the hardnesses)",
-                       crushing_strain(c));
-  }
-  if (!(v.Ka > v.Km)) return fmt::format("Ka = {} is not above Km = {}", v.Ka, v.Km);
-  const auto& t = m.trajectory;
-  if (t.start_class < kGjbMinCode || t.start_class > t.max_class) {
-    return fmt::format("start class {} outside [{}, {}]", t.start_class, kGjbMinCode, t.max_class);
-  }
-  if (t.p_up + t.p_down > 1.0) return fmt::format("p_up + p_down = {} > 1", t.p_up + t.p_down);
-  return {};
 }
 
 // First flight (1-based) of an interval in which a spool with per-flight sticking
@@ -557,7 +536,7 @@ SampleResult LifeEvaluator::evaluate_sample(std::uint64_t seed, std::uint64_t in
                                             const double* u, Workspace& w, SampleTrace* trace,
                                             Laps& laps) const {
   apply_inputs(u, w, trace);
-  if (const std::string why = invalid_reason(w.model); !why.empty()) {
+  if (const std::string why = sampled_model_violation(w.model); !why.empty()) {
     throw SampleError(seed, index, "sampled inputs are invalid: " + why);
   }
   laps.lap(SampleStage::parameters);
