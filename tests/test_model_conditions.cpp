@@ -2,6 +2,7 @@
 // with its one message by each path that evaluates it — the fixed config (validate), the
 // corners of an uncertain input's range (validate_sampled_inputs) and a sample of the life
 // evaluator (SampleError) — and its keys are config keys.
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <string>
@@ -193,6 +194,23 @@ TEST_CASE("the condition table names config keys", "[conditions]") {
     for (const std::string_view key : row.keys) {
       INFO(key);
       CHECK(known.count(std::string(key)) == 1);
+    }
+  }
+}
+
+TEST_CASE("a row that reads a derived key involves its primaries", "[conditions]") {
+  // A sampled primary re-derives the value per sample (nominal_sample_model), so the row must
+  // be checked at that primary's corners and on its samples.
+  for (const ModelCondition& row : model_conditions()) {
+    const auto involves = [&](std::string_view k) {
+      return std::find(row.keys.begin(), row.keys.end(), k) != row.keys.end();
+    };
+    for (const DerivedDefinition& d : derived_definitions()) {
+      if (!involves(d.path)) continue;
+      for (const std::string_view p : d.primaries) {
+        INFO(d.path << " <- " << p);
+        CHECK(involves(p));
+      }
     }
   }
 }
