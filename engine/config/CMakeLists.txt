@@ -11,6 +11,8 @@ target_sources(servolife_engine PRIVATE
   erosion.hpp
   life.cpp
   life.hpp
+  model_conditions.cpp
+  model_conditions.hpp
   model_setup.cpp
   model_setup.hpp
   monte_carlo.cpp
@@ -19,5 +21,4 @@ target_sources(servolife_engine PRIVATE
   override.hpp
   uncertain_inputs.cpp
   uncertain_inputs.hpp
-  validate.cpp
   valve.cpp)
