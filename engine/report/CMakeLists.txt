@@ -12,6 +12,8 @@ target_sources(servolife_engine PRIVATE
   samples.hpp
   studies.cpp
   studies.hpp
+  svg_axis.cpp
+  svg_axis.hpp
   svg_plot.cpp
   svg_plot.hpp
   tables.cpp
