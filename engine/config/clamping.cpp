@@ -2,8 +2,6 @@
 // SI (clearance_um, hardness_sleeve_GPa, system_flow_L_min, ...); converted to SI here.
 #include "engine/config/clamping.hpp"
 
-#include <limits>
-
 #include <fmt/format.h>
 
 #include "distributions/cleanliness.hpp"
@@ -19,9 +17,6 @@ namespace {
 
 using namespace units;
 
-// A derived key left out (engine/config/derived_params.hpp): NaN until resolve_derived.
-constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
-
 void read_geometry(const TableReader& g, ClampingParams& p) {
   const auto pos = Range::positive();
   p.clearance = g.number("clearance_um", "µm", pos) * kUm;
@@ -34,8 +29,7 @@ void read_geometry(const TableReader& g, ClampingParams& p) {
   }
   // K above 100 is a fibre, not a particle; it also bounds the size grid d ≤ K (c + e).
   p.aspect_ratio = g.number("aspect_ratio", "-", Range::closed(1.0, 100.0));
-  p.spool_diameter =
-      g.derived_number("spool_diameter_mm", "mm", pos, kDvFormula).value_or(kUnset) * kMm;
+  p.spool_diameter = g.derived_number("spool_diameter_mm", "mm", pos, kDvFormula) * kMm;
   p.land_length = g.number("land_length_mm", "mm", pos) * kMm;
 }
 
@@ -59,9 +53,7 @@ void read_materials(const TableReader& m, ClampingParams& p) {
 void read_flow(const TableReader& f, ClampingParams& p) {
   const auto pos = Range::positive();
   p.viscosity = f.number("viscosity", "Pa·s", pos);
-  p.pressure_drop =
-      f.derived_number("pressure_drop_MPa", "MPa", pos, kPressureDropFormula).value_or(kUnset) *
-      kMPa;
+  p.pressure_drop = f.derived_number("pressure_drop_MPa", "MPa", pos, kPressureDropFormula) * kMPa;
   p.system_flow = f.number("system_flow_L_min", "L/min", pos) * kLitrePerMin;
 }
 

@@ -5,7 +5,6 @@
 #include "engine/config/erosion.hpp"
 
 #include <cmath>
-#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -24,21 +23,13 @@ namespace {
 
 using namespace units;
 
-// A derived key left out (engine/config/derived_params.hpp): NaN until resolve_derived.
-constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
-
 void read_jet(const TableReader& j, ErosionParams& p) {
   const auto pos = Range::positive();
-  p.inlet_pressure =
-      j.derived_number("inlet_pressure_MPa", "MPa", pos, kInletFormula).value_or(kUnset) * kMPa;
+  p.inlet_pressure = j.derived_number("inlet_pressure_MPa", "MPa", pos, kInletFormula) * kMPa;
   p.outlet_pressure =
-      j.derived_number("outlet_pressure_MPa", "MPa", Range::non_negative(), kOutletFormula)
-          .value_or(kUnset) *
-      kMPa;
-  p.oil_density =
-      j.derived_number("oil_density", "kg/m³", pos, kOilDensityFormula).value_or(kUnset);
-  p.oil_viscosity =
-      j.derived_number("oil_viscosity", "Pa·s", pos, kOilViscosityFormula).value_or(kUnset);
+      j.derived_number("outlet_pressure_MPa", "MPa", Range::non_negative(), kOutletFormula) * kMPa;
+  p.oil_density = j.derived_number("oil_density", "kg/m³", pos, kOilDensityFormula);
+  p.oil_viscosity = j.derived_number("oil_viscosity", "Pa·s", pos, kOilViscosityFormula);
   p.velocity_coefficient = j.number("velocity_coefficient", "-", Range::open_closed(0.0, 1.0));
 }
 
@@ -107,7 +98,7 @@ ImpactAngleFunction read_angle_function(const TableReader& t) {
 Eq32Params read_eq32(const TableReader& t) {
   const auto pos = Range::positive();
   Eq32Params g{};
-  g.p1 = t.derived_number("p1_MPa", "MPa", pos, kP1Formula).value_or(kUnset) * kMPa;
+  g.p1 = t.derived_number("p1_MPa", "MPa", pos, kP1Formula) * kMPa;
   g.B = t.number("B_mm", "mm", pos) * kMm;
   g.c = t.number("c_mm", "mm", pos) * kMm;
   g.e0 = t.number("e0_mm", "mm", pos) * kMm;

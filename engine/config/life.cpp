@@ -1,7 +1,5 @@
 #include "engine/config/life.hpp"
 
-#include <limits>
-
 #include <fmt/format.h>
 
 #include "distributions/cleanliness.hpp"
@@ -111,8 +109,7 @@ LifeSettings read_life(const TableReader& t) {
     s.report_classes.push_back(static_cast<int>(c));
   }
   // Derived (engine/config/derived_params.hpp) unless given: NaN until then.
-  s.max_friction = t.derived_number("max_friction_N", "N", Range::positive(), kFmaxFormula)
-                       .value_or(std::numeric_limits<double>::quiet_NaN());
+  s.max_friction = t.derived_number("max_friction_N", "N", Range::positive(), kFmaxFormula);
   // A solid's density (steel 7800, the paper's oil 1070): 1-1e5 kg/m³ keeps Eq. 50 finite.
   s.wear_density = t.number("wear_density", "kg/m³", Range::closed(1.0, 1e5));
   s.trajectory = read_trajectory(t.table("trajectory"));

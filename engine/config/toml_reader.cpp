@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -222,14 +223,14 @@ TableReader TableReader::not_in_life_model(std::string why) const {
   return view;
 }
 
-std::optional<double> TableReader::derived_number(std::string_view key, std::string_view unit,
-                                                  Range range, std::string_view formula) const {
+double TableReader::derived_number(std::string_view key, std::string_view unit, Range range,
+                                   std::string_view formula) const {
   const RecordScope scope(*doc_);
   if (scope.outer()) {
     record(key,
            key_doc("number", unit, range.describe(), false, fmt::format("derived: {}", formula)));
   }
-  if (!has(key)) return std::nullopt;
+  if (!has(key)) return std::numeric_limits<double>::quiet_NaN();
   return number(key, unit, range);
 }
 

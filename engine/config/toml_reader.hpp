@@ -133,10 +133,11 @@ class TableReader {
   std::vector<TableReader> array_of_tables(std::string_view key) const;  // [[key]]
   std::vector<std::string> keys() const;  // keys present in this table (marks none as read)
 
-  // An optional number whose default the caller computes from other keys: nullopt when absent.
-  // The config reference shows "derived: `formula`" as its default.
-  std::optional<double> derived_number(std::string_view key, std::string_view unit, Range range,
-                                       std::string_view formula) const;
+  // A number whose default is computed from other keys (engine/config/derived_params.hpp):
+  // NaN when absent, until resolve_derived gives it the formula's value. The config reference
+  // shows "derived: `formula`" as its default.
+  double derived_number(std::string_view key, std::string_view unit, Range range,
+                        std::string_view formula) const;
 
   // This table, read for other commands than the Monte-Carlo life model: every key asked for
   // through the view (and its sub-tables) is recorded as inert, `why` saying which model

@@ -1,7 +1,5 @@
 // Reading of [valve], [demand], [criteria] and [solver]. Units are those of the config file;
 // everything is SI except where the key name says otherwise (e.g. current_mA).
-#include <limits>
-
 #include <fmt/format.h>
 
 #include "engine/config/config.hpp"
@@ -62,11 +60,8 @@ ValveParams read_valve(const TableReader& t) {
 
   // Derived from the keys above unless given (engine/config/derived_params.hpp): NaN until then.
   const TableReader lin = t.table("linear").not_in_life_model(step_only);
-  constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
-  v.kq = lin.derived_number("kq", "m²/s", R::open_closed(0.0, 1e3), kKqFormula)   // 0.2606
-             .value_or(kUnset);
-  v.kc = lin.derived_number("kc", "m³/(s·Pa)", R::closed(0.0, 1e-3), kKcFormula)  // 1.1e-13
-             .value_or(kUnset);
+  v.kq = lin.derived_number("kq", "m²/s", R::open_closed(0.0, 1e3), kKqFormula);   // 0.2606
+  v.kc = lin.derived_number("kc", "m³/(s·Pa)", R::closed(0.0, 1e-3), kKcFormula);  // 1.1e-13
   const std::string sign = lin.text_or("kc_sign", "physical", {"physical", "printed"});
   v.kc_sign = sign == "printed" ? KcSign::printed : KcSign::physical;
   return v;

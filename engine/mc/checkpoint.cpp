@@ -183,32 +183,40 @@ TracePoint read_trace_point(ByteReader& r) {
   return t;
 }
 
+// What a pipeline state and a run result share: the batches, the accumulator and the trace.
+template <class Accumulated>
+void write_accumulated(ByteWriter& w, const Accumulated& a) {
+  w.put(a.batches);
+  a.accumulator.serialize(w);
+  w.put<std::uint64_t>(a.trace.size());
+  for (const TracePoint& t : a.trace) write_trace_point(w, t);
+}
+
+template <class Accumulated>
+void read_accumulated(ByteReader& r, Accumulated& a) {
+  a.batches = r.get<std::uint64_t>();
+  a.accumulator = Accumulator::deserialize(r);
+  const std::uint64_t n = r.get_size(5 * sizeof(double));
+  a.trace.reserve(n);
+  for (std::uint64_t k = 0; k < n; ++k) a.trace.push_back(read_trace_point(r));
+}
+
 void write_state(ByteWriter& w, const PipelineState& state) {
-  w.put(state.batches);
-  state.accumulator.serialize(w);
-  w.put<std::uint64_t>(state.trace.size());
-  for (const TracePoint& t : state.trace) write_trace_point(w, t);
+  write_accumulated(w, state);
   w.put(state.next_trace);
   w.put(state.next_check);
 }
 
 PipelineState read_state(ByteReader& r) {
   PipelineState state;
-  state.batches = r.get<std::uint64_t>();
-  state.accumulator = Accumulator::deserialize(r);
-  const std::uint64_t n = r.get_size(5 * sizeof(double));
-  state.trace.reserve(n);
-  for (std::uint64_t k = 0; k < n; ++k) state.trace.push_back(read_trace_point(r));
+  read_accumulated(r, state);
   state.next_trace = r.get<std::uint64_t>();
   state.next_check = r.get<std::uint64_t>();
   return state;
 }
 
 void write_result(ByteWriter& w, const RunResult& result) {
-  w.put(result.batches);
-  result.accumulator.serialize(w);
-  w.put<std::uint64_t>(result.trace.size());
-  for (const TracePoint& t : result.trace) write_trace_point(w, t);
+  write_accumulated(w, result);
   w.put(static_cast<std::uint8_t>(result.stop_reason));
   w.put_bool(result.reproducible);
   w.put(result.discarded_batches);
@@ -220,10 +228,7 @@ void write_result(ByteWriter& w, const RunResult& result) {
 
 RunResult read_result(ByteReader& r) {
   RunResult result;
-  result.batches = r.get<std::uint64_t>();
-  result.accumulator = Accumulator::deserialize(r);
-  const std::uint64_t n = r.get_size(5 * sizeof(double));
-  for (std::uint64_t k = 0; k < n; ++k) result.trace.push_back(read_trace_point(r));
+  read_accumulated(r, result);
   const auto reason = r.get<std::uint8_t>();
   if (reason > 4) throw DecodeError("stop reason out of range");
   result.stop_reason = static_cast<StopReason>(reason);
