@@ -143,8 +143,10 @@ TEST_CASE("help shows every option's type and default, never TEXT for a number",
       CHECK(words[1] != "UINT");
       CHECK(words[1] != "FLOAT");
       const bool described = entry.find("(default: ") != std::string::npos ||
-                             entry.find("(required)") != std::string::npos;
+                             entry.find(" REQUIRED") != std::string::npos;
       CHECK(described);
+      // Required once, by CLI11's REQUIRED: "REQUIRED ... (required)" said it twice.
+      CHECK(entry.find("(required)") == std::string::npos);
     }
   }
   const std::string step = run("step --help").out;

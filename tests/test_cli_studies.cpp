@@ -145,6 +145,9 @@ TEST_CASE("sweep, elasticity and require write their JSON documents", "[cli]") {
               " --b10 30000 --param life.trajectory.start_class --range 2,8" + common)
               .exit_code == 0);
   const auto q = nlohmann::json::parse(read_file(dir / "require.json"));
+  // The searched path under the option's name, as sweep.json has it (it was "vary").
+  CHECK(q["param"] == "life.trajectory.start_class");
+  CHECK_FALSE(q.contains("vary"));
   CHECK(q["search"] == "integer");
   CHECK(q["status"] == "found");
   CHECK(q["at_value"]["meets"] == true);

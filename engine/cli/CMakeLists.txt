@@ -18,6 +18,8 @@ add_library(servolife_cli STATIC
   cmd_step.cpp
   cmd_sweep.cpp
   cmd_threshold.cpp
+  study_command.cpp
+  study_command.hpp
   values.cpp
   values.hpp)
 target_link_libraries(servolife_cli PUBLIC servolife_engine CLI11::CLI11 PRIVATE servolife_warnings)

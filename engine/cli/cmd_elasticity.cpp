@@ -1,19 +1,17 @@
 // `servolife elasticity CONFIG`: elasticities of mean life and B10 with respect to every
 // uncertain input (at its median) and named config values, and tornado data
 // (engine/studies/elasticity.hpp).
-#include <chrono>
 #include <filesystem>
 #include <iostream>
 
 #include <fmt/format.h>
 
 #include "engine/cli/cli.hpp"
+#include "engine/cli/study_command.hpp"
 #include "engine/cli/values.hpp"
 #include "engine/config/override.hpp"
 #include "engine/studies/elasticity.hpp"
 #include "engine/util/input_error.hpp"
-#include "engine/util/progress.hpp"
-#include "engine/studies/study_output.hpp"
 
 namespace servolife {
 
@@ -48,7 +46,6 @@ std::string elasticity_text(const nlohmann::json& j) {
 }
 
 void run_elasticity_command(const ElasticityOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
   ElasticitySettings s;
   s.step = o.step;
   const std::vector<double> q = parse_number_list(o.quantiles, "--quantiles");
@@ -57,17 +54,7 @@ void run_elasticity_command(const ElasticityOptions& o) {
   s.q_high = q[1];
   s.uncertain_inputs = !o.no_inputs;
   s.params = o.params;
-  const Config c = load_config(o.config);
-  check_study_output_dir(o.out);  // before the first run
-  RunOverrides ro = o.overrides();
-  nlohmann::json j = study_header(c, ro, "elasticity");
-  StudyProgress progress("elasticity", stderr, o.progress);
-  ro.progress = &progress;
-  const ElasticityStudy e = run_elasticity(c, s, ro);
-  progress.done();
-  j.update(elasticity_json(e));
-  j["timing"] = timing_since(t0);
-  emit_study_result(j, {o.out, "elasticity.json", o.json}, elasticity_text(j));
+  run_config_study(o, run_elasticity, s, elasticity_json, elasticity_text);
 }
 
 }  // namespace

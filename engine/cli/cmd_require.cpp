@@ -1,17 +1,15 @@
 // `servolife require CONFIG --b10 N --param PATH --range lo,hi`: the boundary value of PATH
 // that still meets a B-life target at a confidence level (engine/studies/requirement.hpp).
-#include <chrono>
 #include <filesystem>
 #include <iostream>
 
 #include <fmt/format.h>
 
 #include "engine/cli/cli.hpp"
+#include "engine/cli/study_command.hpp"
 #include "engine/cli/values.hpp"
 #include "engine/util/input_error.hpp"
-#include "engine/util/progress.hpp"
 #include "engine/studies/requirement.hpp"
-#include "engine/studies/study_output.hpp"
 
 namespace servolife {
 
@@ -21,7 +19,7 @@ struct RequireOptions : StudyOptions {
   double target = 0.0;
   double b_level = 0.10;
   double confidence = 0.90;
-  std::string vary;
+  std::string param;
   std::string range;
   std::string search = "auto";
   double tolerance = 0.0;
@@ -40,7 +38,7 @@ std::string require_text(const nlohmann::json& j) {
   std::string s = fmt::format(
       "requirement: B{:g} >= {:g} flights at {:.0f} % confidence, varying {} over [{}, {}] ({})\n",
       100.0 * j["b_level"].get<double>(), j["target_flights"].get<double>(),
-      100.0 * j["requirement_confidence"].get<double>(), j["vary"].get<std::string>(),
+      100.0 * j["requirement_confidence"].get<double>(), j["param"].get<std::string>(),
       j["range"][0].get<double>(), j["range"][1].get<double>(), j["search"].get<std::string>());
   s += fmt::format("  status: {}{}\n", j["status"].get<std::string>(),
                    j["monotone"].get<bool>() ? "" : " (NOT monotone: see violations)");
@@ -51,9 +49,8 @@ std::string require_text(const nlohmann::json& j) {
 }
 
 void run_require_command(const RequireOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
   RequirementSettings s;
-  s.path = o.vary;
+  s.path = o.param;
   s.target = o.target;
   s.b_level = o.b_level;
   s.confidence = o.confidence;
@@ -67,16 +64,7 @@ void run_require_command(const RequireOptions& o) {
     s.integer = false;
   }
   s.tolerance = o.tolerance;
-  const Config c = load_config(o.config);
-  check_study_output_dir(o.out);  // before the first run
-  RunOverrides ro = o.overrides();
-  nlohmann::json j = study_header(c, ro, "require");
-  StudyProgress progress("require", stderr, o.progress);
-  ro.progress = &progress;
-  j.update(requirement_json(invert_requirement(c, s, ro)));
-  progress.done();
-  j["timing"] = timing_since(t0);
-  emit_study_result(j, {o.out, "require.json", o.json}, require_text(j));
+  run_config_study(o, invert_requirement, s, requirement_json, require_text);
 }
 
 }  // namespace
@@ -99,7 +87,7 @@ void register_require_command(CLI::App& app) {
       cmd, "--confidence", [o](double v) { o->confidence = v; }, 0.5, 1.0, true, "0.5 < c < 1", "-",
       "One-sided confidence of the lower bound", "0.9");
   cmd->add_option(
-         "--param", o->vary,
+         "--param", o->param,
          with_default("Dotted config path to search, e.g. life.trajectory.start_class", ""))
       ->type_name("PATH")
       ->required();

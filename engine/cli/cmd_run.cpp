@@ -11,6 +11,7 @@
 
 #include "engine/mc/checkpoint.hpp"
 #include "engine/cli/cli.hpp"
+#include "engine/cli/study_command.hpp"
 #include "engine/cli/values.hpp"
 #include "engine/util/input_error.hpp"
 #include "engine/mc/mpi_run.hpp"

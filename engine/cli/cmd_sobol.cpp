@@ -9,6 +9,7 @@
 
 #include "engine/run/analytic_models.hpp"
 #include "engine/cli/cli.hpp"
+#include "engine/cli/study_command.hpp"
 #include "engine/cli/values.hpp"
 #include "engine/util/input_error.hpp"
 #include "engine/util/json.hpp"
@@ -230,7 +231,7 @@ std::string result_text(const nlohmann::json& j) {
 void run_sobol(const SobolOptions& o) {
   SobolSettings s = settings_of(o);
   const SobolTarget t = make_target(o, s);
-  StudyProgress progress("sobol", stderr, o.progress);
+  StudyProgress progress(o.command, stderr, o.progress);
   progress.set_statistics(false);  // the mean of the A, B and AB rows together means nothing
   progress.begin_run();
   s.progress = &progress;
@@ -247,7 +248,7 @@ void run_sobol(const SobolOptions& o) {
   }
   progress.done();
   const nlohmann::json j = result_json(o, t, s, r);
-  emit_study_result(j, {o.out, "sobol.json", o.json}, result_text(j));
+  emit_study(o, j, result_text(j));
 }
 
 }  // namespace

@@ -1,16 +1,14 @@
 // `servolife sweep CONFIG --param PATH --values v1,v2,...`: the life statistics against one
 // numeric config path, with common random numbers (engine/studies/sweep.hpp).
-#include <chrono>
 #include <filesystem>
 #include <iostream>
 
 #include <fmt/format.h>
 
 #include "engine/cli/cli.hpp"
+#include "engine/cli/study_command.hpp"
 #include "engine/cli/values.hpp"
 #include "engine/util/input_error.hpp"
-#include "engine/util/progress.hpp"
-#include "engine/studies/study_output.hpp"
 #include "engine/studies/sweep.hpp"
 
 namespace servolife {
@@ -49,32 +47,30 @@ std::string sweep_text(const std::string& param, const std::vector<SweepPoint>& 
 }
 
 void run_sweep_command(const SweepOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
   const std::vector<double> values = parse_number_list(o.values, "--values");
-  const Config c = load_config(o.config);
-  check_study_output_dir(o.out);  // before the first run
-  RunOverrides ro = o.overrides();
-  nlohmann::json j = study_header(c, ro, "sweep");
-  StudyProgress progress("sweep", stderr, o.progress);
-  ro.progress = &progress;
-  const std::vector<SweepPoint> points = run_sweep(c, o.param, values, ro);
-  progress.done();
-  j["param"] = o.param;
-  j["unit"] = unit_of(o.param);
-  j["uncertain"] = find_uncertain(c, o.param) != nullptr;
-  nlohmann::json arr = nlohmann::json::array();
-  for (const auto& p : points) {
-    nlohmann::json pj = life_stats_json(p.stats);
-    pj["value"] = p.value;
-    arr.push_back(std::move(pj));
-  }
-  j["points"] = arr;
-  j["timing"] = timing_since(t0);
-  const std::string header =
-      fmt::format("sweep of {} ({} samples per point, seed {}; {:.0f} % intervals)\n", o.param,
-                  j["samples"].get<std::uint64_t>(), j["seed"].get<std::uint64_t>(),
-                  100.0 * j["confidence"].get<double>());
-  emit_study_result(j, {o.out, "sweep.json", o.json}, header + sweep_text(o.param, points));
+  std::vector<SweepPoint> points;
+  const auto sweep = [&](const Config& c, const RunOverrides& ro) {
+    points = run_sweep(c, o.param, values, ro);
+    nlohmann::json arr = nlohmann::json::array();
+    for (const auto& p : points) {
+      nlohmann::json pj = life_stats_json(p.stats);
+      pj["value"] = p.value;
+      arr.push_back(std::move(pj));
+    }
+    nlohmann::json j;
+    j["param"] = o.param;
+    j["unit"] = unit_of(o.param);
+    j["uncertain"] = find_uncertain(c, o.param) != nullptr;
+    j["points"] = std::move(arr);
+    return j;
+  };
+  const auto text = [&](const nlohmann::json& j) {
+    return fmt::format("sweep of {} ({} samples per point, seed {}; {:.0f} % intervals)\n", o.param,
+                       j["samples"].get<std::uint64_t>(), j["seed"].get<std::uint64_t>(),
+                       100.0 * j["confidence"].get<double>()) +
+           sweep_text(o.param, points);
+  };
+  run_config_study(o, sweep, text);
 }
 
 }  // namespace

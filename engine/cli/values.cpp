@@ -58,7 +58,7 @@ double parse_number_option(std::string_view option, const std::string& text, dou
 }
 
 std::string with_default(const std::string& help, const std::string& deflt) {
-  return deflt.empty() ? help + " (required)" : fmt::format("{} (default: {})", help, deflt);
+  return deflt.empty() ? help : fmt::format("{} (default: {})", help, deflt);
 }
 
 namespace {
@@ -230,21 +230,6 @@ void add_plan_option(CLI::App* cmd, std::optional<std::string>& plan, const std:
          },
          with_default(help, deflt))
       ->type_name(type);
-}
-
-void add_study_options(CLI::App* cmd, StudyOptions& o, const StudyOptionText& text) {
-  CLI::Option* config = cmd->add_option("config", o.config, text.config_help)->type_name("FILE");
-  if (text.config_required) config->required();
-  add_samples_option(cmd, o.samples, text.samples_help, text.samples_default);
-  add_seed_option(cmd, o.seed, "Seed");
-  add_threads_option(cmd, o.threads);
-  add_plan_option(cmd, o.plan, "Sampling plan", text.plans, text.plan_default);
-  cmd->add_flag("--json", o.json, fmt::format("Print {} on stdout", text.out_file));
-  const std::string out_help =
-      text.out_help.empty() ? fmt::format("Directory for {}", text.out_file) : text.out_help;
-  cmd->add_option("--out", o.out, with_default(out_help, "none: nothing written"))
-      ->type_name("DIR");
-  cmd->add_flag("--progress", o.progress, "Show progress on stderr even when it is not a terminal");
 }
 
 }  // namespace servolife

@@ -8,10 +8,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
-#include <utility>
 #include <vector>
-
-#include "engine/run/run_setup.hpp"
 
 namespace CLI {
 class App;
@@ -31,7 +28,8 @@ std::uint64_t parse_whole_option(std::string_view option, const std::string& tex
 double parse_number_option(std::string_view option, const std::string& text, double lo, double hi,
                            std::string_view allowed, bool open = false);
 
-// "HELP (default: DEFAULT)"; "HELP (required)" when `deflt` is empty.
+// "HELP (default: DEFAULT)"; HELP alone when `deflt` is empty: a required option, which
+// CLI11's --help marks REQUIRED.
 std::string with_default(const std::string& help, const std::string& deflt);
 
 // A whole-number option; `type` is its --help type name (e.g. "N", "SEED").
@@ -72,36 +70,5 @@ void add_threads_option(CLI::App* cmd, std::optional<int>& threads);
 void add_plan_option(CLI::App* cmd, std::optional<std::string>& plan, const std::string& help,
                      std::vector<std::string> allowed = {"monte_carlo", "lhs", "sobol"},
                      const std::string& deflt = "monte_carlo.plan");
-
-// The options of the study commands (run, sobol, sweep, elasticity, require), registered in
-// one place by add_study_options: CONFIG --samples --seed --threads --plan --json --out
-// --progress.
-struct StudyOptions {
-  std::string config;
-  std::optional<std::uint64_t> samples;
-  std::optional<std::uint64_t> seed;
-  std::optional<int> threads;
-  std::optional<std::string> plan;
-  bool json = false;
-  std::string out;
-  bool progress = false;
-
-  RunOverrides overrides() const { return {samples, seed, threads, plan}; }
-};
-
-struct StudyOptionText {
-  StudyOptionText(std::string samples, std::string out)
-      : samples_help(std::move(samples)), out_file(std::move(out)) {}
-  std::string samples_help;  // what N counts, e.g. "Samples per point"
-  std::string out_file;      // the document written into --out DIR, e.g. "sweep.json"
-  std::string samples_default = "monte_carlo.samples";
-  std::vector<std::string> plans = {"monte_carlo", "lhs", "sobol"};
-  std::string plan_default = "monte_carlo.plan";
-  std::string config_help = "TOML config file";
-  bool config_required = true;
-  std::string out_help;  // default: "Directory for OUT_FILE"
-};
-
-void add_study_options(CLI::App* cmd, StudyOptions& o, const StudyOptionText& text);
 
 }  // namespace servolife

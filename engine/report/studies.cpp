@@ -308,7 +308,9 @@ std::string range_text(const nlohmann::json& j) {
 
 StudySection require_section(const nlohmann::json& j) {
   StudySection sec{"requirement", "Requirement", {}, {}};
-  const std::string vary = json_text(j, "/vary"), unit = json_text(j, "/unit", "");
+  // The searched path; documents of servolife before the option was --param named it "vary".
+  const std::string param = json_text(j, "/param", json_text(j, "/vary")),
+                    unit = json_text(j, "/unit", "");
   const std::string b = fmt::format("B{}", format_general(100 * or_zero(j, "/b_level"), 3));
   const std::string req = fmt::format("{} ≥ {} flights at {} confidence", b,
                                       format_flights(json_number(j, "/target_flights")),
@@ -318,7 +320,7 @@ StudySection require_section(const nlohmann::json& j) {
   ReportTable t{
       "require-table",
       "Requirement",
-      {"point", vary + (unit.empty() ? "" : " [" + unit + "]"), fmt::format("{} lower bound", b),
+      {"point", param + (unit.empty() ? "" : " [" + unit + "]"), fmt::format("{} lower bound", b),
        fmt::format("{} [interval]", b), "mean", "meets"},
       {},
       ""};
@@ -336,13 +338,13 @@ StudySection require_section(const nlohmann::json& j) {
   row("failing neighbour", "/failing_neighbour");
   if (status == "found") {
     t.note = fmt::format(
-        "{} is met at {} = {} {} (search {}, range {}); {} evaluations{}. {}", req, vary,
+        "{} is met at {} = {} {} (search {}, range {}); {} evaluations{}. {}", req, param,
         format_general(json_number(j, "/value"), 6), unit, json_text(j, "/search"), range_text(j),
         json_array(j, "/evaluations") ? json_array(j, "/evaluations")->size() : 0,
         json_bool(j, "/monotone", true) ? "" : "; NOT monotone, see violations", study_note(j));
   } else {
     t.note = fmt::format("{}: {} over {} = {}. {}", req,
-                         status == "met_everywhere" ? "met everywhere" : "never met", vary,
+                         status == "met_everywhere" ? "met everywhere" : "never met", param,
                          range_text(j), study_note(j));
   }
   sec.tables.push_back(t);

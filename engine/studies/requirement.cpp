@@ -183,7 +183,7 @@ nlohmann::json requirement_json(const RequirementResult& r) {
                        : r.status == RequirementStatus::met_everywhere ? "met_everywhere"
                                                                        : "never_met";
   const RequirementSettings& s = r.settings;
-  return {{"vary", s.path},
+  return {{"param", s.path},
           {"unit", unit_of(s.path)},
           {"search", r.integer ? "integer" : "continuous"},
           {"range", {s.lo, s.hi}},
