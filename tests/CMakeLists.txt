@@ -14,7 +14,7 @@ endif()
 set_source_files_properties(catch_main.cpp PROPERTIES COMPILE_OPTIONS "${catch_main_options}")
 
 # Helpers compiled once for all test programs (tests/regex_support.hpp says why).
-add_library(servolife_test_support STATIC regex_support.cpp)
+add_library(servolife_test_support STATIC process_support.cpp regex_support.cpp)
 target_link_libraries(servolife_test_support PRIVATE servolife_warnings)
 
 # test_config_mutants: ~2,600 runs of the binary (the Release suite runs them).

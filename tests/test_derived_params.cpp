@@ -10,11 +10,11 @@
 #include "cli_support.hpp"
 #include "config_support.hpp"
 #include "engine/config/config.hpp"
-#include "engine/config/override.hpp"
 #include "engine/config/derived_params.hpp"
-#include "engine/run/life_evaluator.hpp"
+#include "engine/config/override.hpp"
 #include "engine/config/toml_reader.hpp"
 #include "engine/config/uncertain_inputs.hpp"
+#include "engine/run/life_evaluator.hpp"
 
 using namespace servolife;
 using test::replace;
@@ -47,6 +47,32 @@ const DerivedValue& derived(const Config& c, std::string_view path) {
   }
   FAIL("no derived value " << path);
   return c.derived.front();
+}
+
+// `text` with one more uncertain input: `path` uniform over [lower, upper].
+std::string with_uniform_input(const std::string& text, const std::string& path,
+                               const std::string& lower, const std::string& upper) {
+  return text + "\n[[uncertainty.parameter]]\npath = \"" + path +
+         "\"\ndist = \"uniform\"\nlower = " + lower + "\nupper = " + upper + "\n";
+}
+
+// How many derived values the uncertain inputs of `text` re-derive per sample.
+std::size_t rederived_count(const std::string& text) {
+  const Config c = load_config_string(text, "uncertain.toml");
+  return nominal_sample_model(c, resolve_uncertain_inputs(c.uncertainty)).rederived.size();
+}
+
+// The sample model of `text` (one uncertain input) with that input at `value`, its derived
+// values re-derived; `rederived` of them must read the input.
+SampleModel sample_at(const std::string& text, double value, std::size_t rederived) {
+  const Config c = load_config_string(text, "uncertain.toml");
+  const auto inputs = resolve_uncertain_inputs(c.uncertainty);
+  REQUIRE(inputs.size() == 1);
+  SampleModel m = nominal_sample_model(c, inputs);
+  REQUIRE(m.rederived.size() == rederived);
+  inputs[0].definition->apply(m, value);
+  finish_inputs(m);
+  return m;
 }
 
 }  // namespace
@@ -87,8 +113,8 @@ TEST_CASE("A derived kq follows rho, the geometry and the pressures", "[derived]
   const Config w = load_config_string(replace(text, "W = 3.0e-3", "W = 6.0e-3"), "w.toml");
   CHECK(w.valve.kq == Approx(2.0 * base.valve.kq).epsilon(1e-14));
   CHECK(w.valve.kc == Approx(2.0 * base.valve.kc).epsilon(1e-14));
-  const Config h = load_config_string(replace(text, "clearance_um = 3.0", "clearance_um = 6.0"),
-                                      "h.toml");
+  const Config h =
+      load_config_string(replace(text, "clearance_um = 3.0", "clearance_um = 6.0"), "h.toml");
   CHECK(h.valve.kc == Approx(8.0 * base.valve.kc).epsilon(1e-14));
   // A sweep of a primary (an override of the document) re-derives too.
   const ConfigOverride kp{"valve.jet_amplifier.kp", 5.0e10};
@@ -100,24 +126,14 @@ TEST_CASE("A derived kq follows rho, the geometry and the pressures", "[derived]
 }
 
 TEST_CASE("An uncertain primary moves its derived value per sample", "[derived]") {
-  const std::string text = derived_baseline() +
-                           "\n[[uncertainty.parameter]]\npath = \"valve.jet_amplifier.kp\"\n"
-                           "dist = \"uniform\"\nlower = 5.0e10\nupper = 6.5e10\n";
-  const Config c = load_config_string(text, "kp.toml");
-  const auto inputs = resolve_uncertain_inputs(c.uncertainty);
-  SampleModel m = nominal_sample_model(c, inputs);
-  REQUIRE(m.rederived.size() == 1);  // Fmax: kq and kc do not read kp
-  inputs[0].definition->apply(m, 5.0e10);
-  finish_inputs(m);
+  // Fmax is re-derived (kq and kc do not read kp).
+  const std::string text =
+      with_uniform_input(derived_baseline(), "valve.jet_amplifier.kp", "5.0e10", "6.5e10");
+  const SampleModel m = sample_at(text, 5.0e10, 1);
   CHECK(m.degradation.max_friction == Approx(137.5056).epsilon(1e-14));  // by hand, as above
   // With Fmax written (an override) nothing is re-derived.
-  const Config written =
-      load_config_string(test::baseline_text() +
-                             "\n[[uncertainty.parameter]]\npath = \"valve.jet_amplifier.kp\"\n"
-                             "dist = \"uniform\"\nlower = 5.0e10\nupper = 6.5e10\n",
-                         "kp.toml");
-  CHECK(nominal_sample_model(written, resolve_uncertain_inputs(written.uncertainty))
-            .rederived.empty());
+  CHECK(rederived_count(with_uniform_input(test::baseline_text(), "valve.jet_amplifier.kp",
+                                           "5.0e10", "6.5e10")) == 0);
 }
 
 TEST_CASE("summary.json reports every derived parameter and whether it is an override",
@@ -151,9 +167,10 @@ TEST_CASE("summary.json reports every derived parameter and whether it is an ove
   std::filesystem::remove(derived_cfg);
 }
 
-TEST_CASE("Derived Dv, the land's pressure drop, the jet's pressures and oil, and p1 equal "
-          "their formulas evaluated by hand",
-          "[derived]") {
+TEST_CASE(
+    "Derived Dv, the land's pressure drop, the jet's pressures and oil, and p1 equal "
+    "their formulas evaluated by hand",
+    "[derived]") {
   const Config c = load_config_string(restated_baseline(), "restated.toml");
   // Dv = √(4·Av/π) = √(4·4.5e-5/π) m (Eq. 42; by hand, Python double precision).
   CHECK(c.clamping.params.spool_diameter == Approx(0.00756939756606048).epsilon(1e-14));
@@ -197,8 +214,7 @@ TEST_CASE("A written Dv is an override, bit for bit, the formula's value beside 
   }
 }
 
-TEST_CASE("Derived pressures, oil and Dv follow Ph, Pr, rho, the viscosity and Av",
-          "[derived]") {
+TEST_CASE("Derived pressures, oil and Dv follow Ph, Pr, rho, the viscosity and Av", "[derived]") {
   const std::string text = restated_baseline();
   const Config ph = load_config_string(replace(text, "Ph = 21.0e6", "Ph = 25.0e6"), "ph.toml");
   CHECK(ph.clamping.params.pressure_drop == 24.5e6);  // 25 − 0.5 MPa
@@ -226,51 +242,33 @@ TEST_CASE("Derived pressures, oil and Dv follow Ph, Pr, rho, the viscosity and A
 }
 
 TEST_CASE("An uncertain Pr or Av moves the derived Δp, pout and Dv per sample", "[derived]") {
-  const std::string pr_text = restated_baseline() +
-                              "\n[[uncertainty.parameter]]\npath = \"valve.flow.Pr\"\n"
-                              "dist = \"uniform\"\nlower = 0.2e6\nupper = 0.8e6\n";
-  const Config c = load_config_string(pr_text, "pr.toml");
-  const auto inputs = resolve_uncertain_inputs(c.uncertainty);
-  SampleModel m = nominal_sample_model(c, inputs);
-  REQUIRE(m.rederived.size() == 2);  // Δp and pout read Pr
-  inputs[0].definition->apply(m, 0.8e6);
-  finish_inputs(m);
+  // Δp and pout read Pr.
+  const SampleModel m = sample_at(
+      with_uniform_input(restated_baseline(), "valve.flow.Pr", "0.2e6", "0.8e6"), 0.8e6, 2);
   CHECK(m.degradation.clamping.pressure_drop == 20.2e6);  // 21 − 0.8 MPa
   CHECK(m.degradation.erosion.outlet_pressure == 0.8e6);
-  const Config av = load_config_string(
-      restated_baseline() + "\n[[uncertainty.parameter]]\npath = \"valve.spool.Av\"\n"
-                            "dist = \"uniform\"\nlower = 4.0e-5\nupper = 5.0e-5\n",
-      "av.toml");
-  const auto av_inputs = resolve_uncertain_inputs(av.uncertainty);
-  SampleModel a = nominal_sample_model(av, av_inputs);
-  REQUIRE(a.rederived.size() == 1);  // Dv (Fmax is written)
-  av_inputs[0].definition->apply(a, 4.0e-5);
-  finish_inputs(a);
+  // Dv is re-derived (Fmax is written).
+  const SampleModel a = sample_at(
+      with_uniform_input(restated_baseline(), "valve.spool.Av", "4.0e-5", "5.0e-5"), 4.0e-5, 1);
   CHECK(a.degradation.clamping.spool_diameter == Approx(0.007136496464611085).epsilon(1e-14));
   // Written (the shipped configs), nothing is re-derived.
-  const Config written = load_config_string(
-      test::baseline_text() + "\n[[uncertainty.parameter]]\npath = \"valve.flow.Pr\"\n"
-                              "dist = \"uniform\"\nlower = 0.2e6\nupper = 0.8e6\n",
-      "pr.toml");
-  CHECK(nominal_sample_model(written, resolve_uncertain_inputs(written.uncertainty))
-            .rederived.empty());
+  CHECK(rederived_count(
+            with_uniform_input(test::baseline_text(), "valve.flow.Pr", "0.2e6", "0.8e6")) == 0);
 }
 
 TEST_CASE("A sample's Δp and pout re-derived from its Pr reach the clamping and erosion models",
           "[derived]") {
   // The evaluator shares the nominal erosion kernel and filter cake unless what feeds them
   // varies: a re-derived Δp, pout must make it evaluate them per sample.
-  const std::string pr_text = restated_baseline() +
-                              "\n[[uncertainty.parameter]]\npath = \"valve.flow.Pr\"\n"
-                              "dist = \"uniform\"\nlower = 0.2e6\nupper = 0.8e6\n";
-  const Config c = load_config_string(pr_text, "pr.toml");
+  const Config c = load_config_string(
+      with_uniform_input(restated_baseline(), "valve.flow.Pr", "0.2e6", "0.8e6"), "pr.toml");
   auto inputs = resolve_uncertain_inputs(c.uncertainty);
   const LifeEvaluator ev(nominal_sample_model(c, inputs), inputs, {64, 64});
   const double u = 0.75;  // Pr = 0.2e6 + 0.75·0.6e6 = 0.65e6 Pa
   const SampleTrace sampled = ev.trace(11, 3, {&u, 1});
   // The same valve with Pr = 0.65e6 written: the same draws (seed, index), the same model.
-  const Config fixed = load_config_string(
-      replace(restated_baseline(), "Pr = 0.5e6", "Pr = 0.65e6"), "fixed.toml");
+  const Config fixed =
+      load_config_string(replace(restated_baseline(), "Pr = 0.5e6", "Pr = 0.65e6"), "fixed.toml");
   const LifeEvaluator fixed_ev(nominal_sample_model(fixed, {}), {}, {64, 64});
   const SampleTrace expected = fixed_ev.trace(11, 3, {});
   CHECK(sampled.erosion_rate_per_mass_flow ==

@@ -4,14 +4,15 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include <catch2/catch.hpp>
 
 #include "config_support.hpp"
 #include "engine/studies/elasticity.hpp"
-#include "engine/util/input_error.hpp"
 #include "engine/studies/requirement.hpp"
 #include "engine/studies/sweep.hpp"
+#include "engine/util/input_error.hpp"
 #include "regex_support.hpp"
 
 using namespace servolife;
@@ -45,6 +46,25 @@ double b10_lower_bound(const Config& c, const std::string& path, double x, doubl
   s.confidence = 2.0 * confidence - 1.0;
   s.b_levels = {0.10};
   return compute_statistics(r.result.accumulator, s).b_lives[0].lower.value_or(0.0);
+}
+
+// B10 >= target flights at 90 % confidence, searched for over `path` in [lo, hi].
+RequirementSettings b10_requirement(std::string path, double target, double lo, double hi) {
+  RequirementSettings s;
+  s.path = std::move(path);
+  s.target = target;
+  s.lo = lo;
+  s.hi = hi;
+  return s;
+}
+
+// The boundary of `r` checked by independent runs: the lower bound of B10 meets the target at
+// the value found and fails it at the neighbour (or bracket end) found failing.
+void check_boundary(const Config& c, const RequirementSettings& s, const RequirementResult& r,
+                    const RunOverrides& o) {
+  REQUIRE((r.meets_at.has_value() && r.fails_at.has_value()));
+  CHECK(b10_lower_bound(c, s.path, r.meets_at->value, s.confidence, o) >= s.target);
+  CHECK(b10_lower_bound(c, s.path, r.fails_at->value, s.confidence, o) < s.target);
 }
 
 }  // namespace
@@ -153,13 +173,7 @@ TEST_CASE("Requirement inversion over the class returns the boundary of an indep
           "[studies]") {
   const Config c = load_config(kUq);
   const RunOverrides o = samples(4000);
-  RequirementSettings s;
-  s.path = "life.trajectory.start_class";
-  s.target = 3000.0;
-  s.b_level = 0.10;
-  s.confidence = 0.90;
-  s.lo = 4;
-  s.hi = 10;
+  const RequirementSettings s = b10_requirement("life.trajectory.start_class", 3000.0, 4, 10);
   const RequirementResult r = invert_requirement(c, s, o);
   REQUIRE(r.status == RequirementStatus::found);
   REQUIRE(r.integer);
@@ -173,8 +187,7 @@ TEST_CASE("Requirement inversion over the class returns the boundary of an indep
     if (b10_lower_bound(c, s.path, k, s.confidence, o) >= s.target) dirtiest = k;
   }
   CHECK(v == dirtiest);
-  CHECK(b10_lower_bound(c, s.path, v, s.confidence, o) >= s.target);
-  CHECK(b10_lower_bound(c, s.path, v + 1, s.confidence, o) < s.target);
+  check_boundary(c, s, r, o);
   CHECK(r.evaluations.size() < 7);  // bisection, not a scan
 }
 
@@ -182,11 +195,7 @@ TEST_CASE("Continuous requirement inversion brackets the boundary within the tol
           "[studies]") {
   const Config c = load_config(kUq);
   const RunOverrides o = samples(3000);
-  RequirementSettings s;
-  s.path = "clamping.geometry.clearance_um";
-  s.target = 8000.0;
-  s.lo = 2.0;
-  s.hi = 3.0;
+  RequirementSettings s = b10_requirement("clamping.geometry.clearance_um", 8000.0, 2.0, 3.0);
   s.tolerance = 0.01;
   const RequirementResult r = invert_requirement(c, s, o);
   REQUIRE(r.status == RequirementStatus::found);
@@ -195,17 +204,13 @@ TEST_CASE("Continuous requirement inversion brackets the boundary within the tol
   CHECK_FALSE(r.fails_at->meets);
   CHECK(r.fails_at->value > r.meets_at->value);  // a larger clearance is worse
   CHECK(r.fails_at->value - r.meets_at->value <= 0.01);
-  CHECK(b10_lower_bound(c, s.path, r.meets_at->value, 0.9, o) >= s.target);
-  CHECK(b10_lower_bound(c, s.path, r.fails_at->value, 0.9, o) < s.target);
+  check_boundary(c, s, r, o);
 }
 
 TEST_CASE("Requirement met everywhere / never, and bad settings", "[studies]") {
   const Config c = load_config_string(baseline_text(), "baseline.toml");
-  RequirementSettings s;
-  s.path = "life.trajectory.start_class";
-  s.lo = 2;
-  s.hi = 8;
-  s.target = 1000.0;  // the baseline lives ~28,000-33,000 flights at every start class
+  // The baseline lives ~28,000-33,000 flights at every start class.
+  RequirementSettings s = b10_requirement("life.trajectory.start_class", 1000.0, 2, 8);
   CHECK(invert_requirement(c, s, samples(200)).status == RequirementStatus::met_everywhere);
   s.target = 1e6;
   CHECK(invert_requirement(c, s, samples(200)).status == RequirementStatus::never_met);

@@ -3,7 +3,10 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <initializer_list>
 #include <limits>
+#include <vector>
 
 #include "models/life.hpp"
 #include "models/trajectory.hpp"
@@ -16,6 +19,12 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kT0 = 1200.0, kRho = 1070.0;
 double per_flight(double rate) {
   return kT0 * rate / kRho;
+}
+// class_at(t, j) at each interval j.
+std::vector<int> classes_at(const TrajectoryParams& t, std::initializer_list<std::uint64_t> js) {
+  std::vector<int> classes;
+  for (std::uint64_t j : js) classes.push_back(class_at(t, j));
+  return classes;
 }
 }  // namespace
 
@@ -72,26 +81,18 @@ TEST_CASE("progressive trajectory with cap and reset", "[trajectory]") {
   t.kind = TrajectoryKind::progressive;
   t.start_class = 2;
   t.max_class = 8;
-  CHECK(class_at(t, 0) == 2);
-  CHECK(class_at(t, 5) == 7);
-  CHECK(class_at(t, 6) == 8);
-  CHECK(class_at(t, 60) == 8);
+  CHECK(classes_at(t, {0, 5, 6, 60}) == std::vector<int>{2, 7, 8, 8});
   t.reset_every = 3;
   t.reset_class = 4;
   // intervals 0,1,2 -> 2,3,4; then maintenance: 4,5,6; 4,5,6 ...
-  CHECK(class_at(t, 2) == 4);
-  CHECK(class_at(t, 3) == 4);
-  CHECK(class_at(t, 5) == 6);
-  CHECK(class_at(t, 6) == 4);
+  CHECK(classes_at(t, {2, 3, 5, 6}) == std::vector<int>{4, 4, 6, 4});
 }
 
 TEST_CASE("list trajectory holds its last class", "[trajectory]") {
   TrajectoryParams t;
   t.kind = TrajectoryKind::list;
   t.classes = {6, 7, 8};
-  CHECK(class_at(t, 0) == 6);
-  CHECK(class_at(t, 2) == 8);
-  CHECK(class_at(t, 99) == 8);
+  CHECK(classes_at(t, {0, 2, 99}) == std::vector<int>{6, 8, 8});
 }
 
 TEST_CASE("Markov step respects probabilities, bounds and resets", "[trajectory]") {

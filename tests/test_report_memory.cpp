@@ -2,14 +2,9 @@
 // resident memory must not grow with the row count. Two generated samples.csv files of 2e5
 // and 1e6 rows (3 inputs, lives, censoring; ~60 bytes a row) beside a real run's summary
 // (its life_histogram removed, so the histogram pass over the file runs too); the child's
-// peak RSS is wait4's ru_maxrss (as in tests/test_resource_bounds.cpp). Reading the file
+// peak RSS is wait4's ru_maxrss (tests/process_support.hpp). Reading the file
 // whole took at least its size twice (text and stream copy) plus 40 bytes a row of vectors:
 // > 150 MiB at 1e6 rows. Labelled "long" (tests/CMakeLists.txt).
-#include <fcntl.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -22,31 +17,18 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
+#include "process_support.hpp"
 
 namespace fs = std::filesystem;
+using servolife::test::ChildUsage;
 using servolife::test::kBinary;
 using servolife::test::read_file;
 using servolife::test::Result;
 using servolife::test::run;
+using servolife::test::run_measured;
 using servolife::test::temp_path;
 
 namespace {
-
-// Peak RSS [KiB] and exit code of `servolife report DIR --quiet`.
-std::pair<int, long> measured_report(const fs::path& dir) {
-  std::string binary = kBinary, cmd = "report", d = dir.string(), quiet = "--quiet";
-  std::vector<char*> argv = {binary.data(), cmd.data(), d.data(), quiet.data(), nullptr};
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  rusage usage{};
-  REQUIRE(::wait4(pid, &status, 0, &usage) == pid);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, usage.ru_maxrss};
-}
 
 // A run directory with `rows` generated samples.csv rows (deterministic values).
 fs::path generated_dir(const nlohmann::json& summary, std::uint64_t rows) {
@@ -92,8 +74,9 @@ TEST_CASE("report's peak memory does not grow with the rows of samples.csv", "[r
   const std::uint64_t sizes[2] = {200'000, 1'000'000};
   for (int k = 0; k < 2; ++k) {
     const fs::path d = generated_dir(summary, sizes[k]);
-    const auto [code, kib] = measured_report(d);
-    REQUIRE(code == 0);
+    const ChildUsage u = run_measured(kBinary, {"report", d.string(), "--quiet"});
+    REQUIRE(u.exit_code == 0);
+    const long kib = u.max_rss_kib;
     const std::string md = read_file(d / "report.md");
     // The rank correlation over a bounded subsample, the histogram over every row.
     CHECK(md.find(fmt::format("over 20000 of the {} samples", sizes[k])) != std::string::npos);

@@ -2,13 +2,8 @@
 // class 8, one erosion and one clamping particle per sample; ~94 % of the samples fail, so
 // the accumulator keeps failure lives exactly up to its cap of 2·10^6 and then switches to the
 // sketch) must peak below 100 MB resident (the issue asks 300 MB). The child's peak RSS is read
-// with wait4's rusage (ru_maxrss, in KiB). Labelled "long" (tests/CMakeLists.txt): the sanitizer
-// variants skip it.
-#include <fcntl.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
+// with wait4's rusage (ru_maxrss, in KiB; tests/process_support.hpp). Labelled "long"
+// (tests/CMakeLists.txt): the sanitizer variants skip it.
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -19,42 +14,17 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
+#include "process_support.hpp"
 
 namespace fs = std::filesystem;
+using servolife::test::ChildUsage;
 using servolife::test::kBaseline;
 using servolife::test::kBinary;
 using servolife::test::read_file;
+using servolife::test::run_measured;
 using servolife::test::temp_path;
 
 namespace {
-
-struct ChildUsage {
-  int exit_code = -1;
-  long max_rss_kib = 0;
-};
-
-// Runs the binary with `args` (stdout to `out_file`, stderr inherited) and returns its exit
-// code and peak resident set size.
-ChildUsage run_measured(const std::vector<std::string>& args, const fs::path& out_file) {
-  std::vector<char*> argv;
-  std::string binary = kBinary;
-  argv.push_back(binary.data());
-  std::vector<std::string> copy = args;
-  for (auto& a : copy) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    const int fd = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) ::dup2(fd, STDOUT_FILENO);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  rusage usage{};
-  REQUIRE(::wait4(pid, &status, 0, &usage) == pid);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, usage.ru_maxrss};
-}
 
 // The cheap config: the oil at class 8 from the start (one class state per sample instead of
 // seven) in a single 1e5-flight interval, one particle per mechanism (~0.6 µs a sample).
@@ -79,6 +49,7 @@ std::pair<nlohmann::json, long> measured_run(std::uint64_t samples) {
   const fs::path config = cheap_config();
   const fs::path out = temp_path("cheap_summary.json");
   const ChildUsage u = run_measured(
+      kBinary,
       {"run", config.string(), "--samples", std::to_string(samples), "--threads", "2", "--json"},
       out);
   REQUIRE(u.exit_code == 0);
