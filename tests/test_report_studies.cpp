@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
+#include "engine/report/studies.hpp"
 #include "regex_support.hpp"
 #include "test_report_xml.hpp"
 
@@ -209,4 +210,24 @@ TEST_CASE("report of a DIR with studies but no summary.json is an input error") 
   CHECK(r.err.find("summary.json") != std::string::npos);
   CHECK(r.err.find("sensitivity studies") != std::string::npos);
   CHECK_FALSE(fs::exists(d / "report.html"));
+}
+
+TEST_CASE("the requirement section names require.json's searched path, also from a vary document") {
+  // require.json names it "param" (the option's name); servolife before named it "vary".
+  for (const char* key : {"param", "vary"}) {
+    servolife::StudyInputs s;
+    s.require = nlohmann::json{{key, "life.trajectory.start_class"},
+                               {"status", "never_met"},
+                               {"range", {4, 8}},
+                               {"b_level", 0.1},
+                               {"target_flights", 2000.0},
+                               {"requirement_confidence", 0.9}};
+    const auto sections = servolife::study_sections(s);
+    INFO(key);
+    REQUIRE(sections.size() == 1);
+    REQUIRE(sections[0].tables.size() == 1);
+    CHECK_THAT(sections[0].tables[0].note,
+               Catch::Contains("never met over life.trajectory.start_class = 4 to 8"));
+    CHECK(sections[0].tables[0].header[1] == "life.trajectory.start_class");
+  }
 }
