@@ -20,12 +20,7 @@
 #include "cli_support.hpp"
 
 namespace fs = std::filesystem;
-using servolife::test::kBinary;
-using servolife::test::kSource;
-using servolife::test::read_file;
-using servolife::test::Result;
-using servolife::test::run_limited;
-using servolife::test::temp_path;
+using namespace servolife::test;
 
 namespace {
 

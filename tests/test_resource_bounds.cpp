@@ -17,12 +17,7 @@
 #include "process_support.hpp"
 
 namespace fs = std::filesystem;
-using servolife::test::ChildUsage;
-using servolife::test::kBaseline;
-using servolife::test::kBinary;
-using servolife::test::read_file;
-using servolife::test::run_measured;
-using servolife::test::temp_path;
+using namespace servolife::test;
 
 namespace {
 
