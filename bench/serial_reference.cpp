@@ -142,7 +142,8 @@ SampleResult SerialReference::evaluate(std::uint64_t index, const std::vector<do
     const double p_stick = compound_poisson_tail(mean, passed * g * g * moments[2],
                                                  passed * g * g * g * moments[3], m.max_friction);
     const double kp_crit = kp_a + kp_b * mean;
-    const double le_crit = critical_erosion_length(m.gain, kp_crit * gain0 / m.valve.kp);
+    const double le_crit =
+        critical_erosion_length(m.gain, scaled_gain_target(kp_crit, gain0, m.valve.kp));
     const double rate = unit_rate * particle_mass_flow(e, GjbClass{code});
     s = ClassState{p_stick, le_crit, m.erosion_time_per_flight * rate / m.wear_density};
     return *s;

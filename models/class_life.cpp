@@ -25,7 +25,9 @@ ClassLevel evaluate_class_level(const DegradationModel& m, int class_code) {
   c.sticking_force = clamping_friction(m.clamping, force);
   // Eq. 49: the pilot gain at which the valve with this friction fails.
   c.critical_pressure_gain = kp_crit_static(m.valve, m.demand, m.criteria, c.sticking_force);
-  c.critical_erosion_length = critical_erosion_length(m.gain, c.critical_pressure_gain);
+  // The gain model scaled to the valve's healthy gain kp0, as in the Monte-Carlo life.
+  c.critical_erosion_length =
+      valve_critical_erosion_length(m.gain, c.critical_pressure_gain, m.valve.kp);
   // Eq. 29 at the class's particle mass flow, then Eq. 50.
   const ErosionKernel kernel = make_erosion_kernel(m.erosion, m.erosion.operating_offset);
   c.erosion_rate = erosion_rate_quadrature(kernel, m.erosion.size,

@@ -2,8 +2,8 @@
 // Deterministic life of the valve per contamination class and along a trajectory (paper
 // Sec. 5.3, Table 3; spec section 8). Composes the models: clamping force (Eqs. 33-48) ->
 // critical pressure gain (Eq. 49, static path) -> critical erosion length (gain model,
-// Eqs. 30-32 or the calibrated curve) -> erosion life (Eq. 50) and the sticking check
-// (Eqs. 53-54). A pure function of plain parameters.
+// Eqs. 30-32 or the calibrated curve, scaled to kp0) -> erosion life (Eq. 50) and the
+// sticking check (Eqs. 53-54). A pure function of plain parameters.
 #include <vector>
 
 #include "distributions/modified_lognormal.hpp"
@@ -37,7 +37,8 @@ struct ClassLevel {
   double particles_per_m3;         // N(>1 µm) of the class (Table 2) [1/m³]
   double sticking_force;           // Ff1 = k*F (Eqs. 47-48) [N]
   double critical_pressure_gain;   // kp_crit(Ff1) (Eq. 49) [Pa/m]
-  double critical_erosion_length;  // Le,crit: gain model at kp_crit [m] (0: failed when new)
+  double critical_erosion_length;  // Le,crit: gain model scaled to kp0 at kp_crit [m] (0: failed
+                                   // when new; valve_critical_erosion_length)
   double erosion_rate;             // E_i: peak boss erosion rate (Eq. 29) [kg/(m²·s)]
   double erosion_per_flight;       // T0*E_i/rho [m]
   double erosion_life;             // Eq. 50 at this class alone [flights]

@@ -215,4 +215,15 @@ double critical_erosion_length(const PilotGainModel& m, double kp_crit) {
   return decreasing_root(f, x[i - 1], x[i]);
 }
 
+double scaled_gain_target(double kp_crit, double gain_at_zero, double kp0) {
+  assert(gain_at_zero > 0.0 && kp0 > 0.0);
+  // kp0*kp(Le)/kp(0) = kp_crit  <=>  kp(Le) = kp_crit*kp(0)/kp0 (this order of operations is
+  // the one the Monte-Carlo samples were produced with).
+  return kp_crit * gain_at_zero / kp0;
+}
+
+double valve_critical_erosion_length(const PilotGainModel& m, double kp_crit, double kp0) {
+  return critical_erosion_length(m, scaled_gain_target(kp_crit, pilot_gain(m, 0.0), kp0));
+}
+
 }  // namespace servolife

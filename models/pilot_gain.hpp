@@ -40,8 +40,8 @@ double pressure_gain_eq32(const Eq32Params& g, double spacing);
 // Eq. 32 as printed: 4(K-1)(K-2) p1 / {[(K-1)c + (1 - K/2)(B - e)][1 + (K-1)^2]} (the same).
 double pressure_gain_eq32_printed(const Eq32Params& g, double spacing);
 
-// Spacing at which Eq. 32 is largest on (max(0, B - 2c), B) (Brent): kp falls monotonically
-// beyond it (Fig. 10), so e0 must not be smaller.
+// Spacing at which Eq. 32 is largest on (max(0, B - c), B), where K > 2 and kp > 0 (Brent):
+// kp falls monotonically beyond it (Fig. 10), so e0 must not be smaller.
 double gain_peak_spacing(const Eq32Params& g);
 
 enum class PilotGainKind { eq32, curve };
@@ -57,8 +57,9 @@ struct PilotGainModel {
   std::shared_ptr<const GainCurveInterpolant> interpolant;  // >= 4 points: PCHIP
 };
 
-// Throws std::invalid_argument unless B - 2c < e0 < B and e0 >= gain_peak_spacing (kp
-// decreasing), p1 > 0, 0 < alpha < 90 deg.
+// Throws std::invalid_argument unless max(0, B - c) < e0 < B (K = 2c/(B - e0) > 2: Eq. 32's
+// kp is <= 0 for 1 <= K <= 2), e0 >= gain_peak_spacing (kp decreasing in e), p1 > 0,
+// B > 0, c > 0 and 0 < alpha < 90 deg.
 PilotGainModel make_eq32_gain(const Eq32Params& g);
 
 // Monotone curve through (Le_i, kp_i): PCHIP (Fritsch-Butland, Boost) for >= 4 points,
@@ -78,5 +79,15 @@ double max_erosion_length(const PilotGainModel& m);
 // critical pressure gain; TOMS 748). 0 when kp_crit >= kp(0) (failed from the start); +inf
 // when kp_crit <= 0 (no loss of gain can fail the valve).
 double critical_erosion_length(const PilotGainModel& m, double kp_crit);
+
+// The gain model is read as the shape of the pilot gain, scaled to the valve: a valve whose
+// healthy gain is kp0 (Eq. 4's kp, valve.jet_amplifier.kp) has kp0*kp(Le)/kp(0) at wear Le,
+// so an uncertain kp0 moves Le,crit. It reaches kp_crit (Eq. 49) where the model's kp(Le)
+// equals kp_crit*kp(0)/kp0: this target [Pa/m] (kp_crit, to rounding, when kp0 = kp(0)).
+double scaled_gain_target(double kp_crit, double gain_at_zero, double kp0);
+
+// Le,crit of a valve with healthy gain kp0 for the critical gain kp_crit [m]: the inverse
+// above at scaled_gain_target(kp_crit, kp(0), kp0). `life` and `run` both use this rule.
+double valve_critical_erosion_length(const PilotGainModel& m, double kp_crit, double kp0);
 
 }  // namespace servolife

@@ -67,7 +67,8 @@ struct Demand {
 struct FailureCriteria {
   double settling_multiple;       // alpha_s: fail when ts > alpha_s * ts0 [-]
   double overshoot_max;           // beta_sigma: fail when overshoot > this [-]
-  double steady_state_error_max;  // gamma_E: fail when |Pd - Ps_inf|/Pd > this [-]
+  double steady_state_error_max;  // gamma_E: fail when (Pd - Ps_inf)/Pd > this [-] (signed:
+                                  // an output above the demand never fails it; spec 2)
   double settling_band;           // settling band as a fraction of the final value [-]
 };
 

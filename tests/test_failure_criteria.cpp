@@ -159,6 +159,31 @@ TEST_CASE("linear path: only the steady-state error moves with kp", "[criteria]"
   CHECK(*cv.critical == Approx(kp).epsilon(1e-6));
 }
 
+TEST_CASE("Eq. 49's steady-state error is signed: an output above the demand never fails",
+          "[criteria]") {
+  // The linear path with the demand at 60 % of the healthy valve's steady output: |Pd - Ps|/Pd
+  // = 0.67 > gamma_E would fail the unworn valve; the signed (Pd - Ps)/Pd = -0.67 does not,
+  // and kp fails only where the output falls to (1 - gamma_E) Pd (closed form as above).
+  Config c = load_config(kBaseline);
+  c.demand.pressure = 0.6 * linear_steady_pressure(c.valve, c.demand.current);
+  const std::vector<double> t = {0.0, 0.5, 1.0};
+  const std::vector<double> above(3, c.demand.pressure / 0.6);  // settled above the demand
+  CHECK(step_metrics(t, above, c.demand.pressure, 0.02, above[0]).steady_state_error ==
+        Approx(1.0 - 1.0 / 0.6).epsilon(1e-12));
+  CriticalSearch search;
+  search.model = ValveModel::linear;
+  const CriterionValues cv =
+      critical_values(c.valve, c.demand, c.criteria, c.solver, DegradationParameter::kp, search);
+  REQUIRE(cv.critical.has_value());
+  const LinearCoefficients k = linear_coefficients(c.valve);
+  const double rest = -k.d * c.valve.Ff() + k.c * c.valve.Pr + k.g * c.valve.Ph;
+  const double kp = (k.k1 * 0.8 * c.demand.pressure - rest) / (k.b * c.demand.current) * c.valve.kp;
+  CHECK(*cv.critical == Approx(kp).epsilon(1e-6));
+  REQUIRE(cv.intervals.steady_state_error.size() == 1);  // [0.01 kp0, kp_crit], not at kp0
+  CHECK(cv.intervals.steady_state_error[0].to == Approx(kp).epsilon(1e-6));
+  CHECK_FALSE(cv.intervals.steady_state_error[0].to_range_end);
+}
+
 TEST_CASE("steadiness: a response still creeping at the horizon is not steady", "[metrics]") {
   // First order y = 1 - exp(-t/tau), 2 % band (half-width 0.02 of the final value).
   // tau = 5 ms over 0.15 s: steady value and its value at 75 ms agree to ~1e-7.

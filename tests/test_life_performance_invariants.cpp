@@ -160,8 +160,8 @@ DirectSample direct_sample(const Config& c, const PreparedRun& run, std::uint64_
     s.sticking_probability = compound_poisson_tail(
         s.mean_friction, variance, passed * g * g * g * out.moments[3], m.max_friction);
     s.critical_pressure_gain = kp_a + kp_b * s.mean_friction;
-    s.critical_erosion_length =
-        critical_erosion_length(m.gain, s.critical_pressure_gain * gain0 / m.valve.kp);
+    s.critical_erosion_length = critical_erosion_length(
+        m.gain, scaled_gain_target(s.critical_pressure_gain, gain0, m.valve.kp));
     s.erosion_rate = out.erosion_rate_per_mass_flow * direct_mass_flow(m.erosion, code);
     s.erosion_per_flight = m.erosion_time_per_flight * s.erosion_rate / m.wear_density;
     s.evaluated = true;

@@ -104,6 +104,29 @@ TEST_CASE("fixed inputs with many particles reproduce the deterministic service 
   CHECK(r.accumulator.mode_count(FailureMode::erosion) == 64);
 }
 
+TEST_CASE("a valve kp0 off the gain curve's kp(0): the run and the deterministic life agree",
+          "[monte_carlo]") {
+  // kp0 = 6.5e10 on the curve that starts at 6.0e10: `life` and `run` both read the curve as
+  // the shape kp(Le)/kp(0) scaled to kp0 (valve_critical_erosion_length). Fixed inputs, so
+  // the tolerance is that of the test above (particle estimators at 4096 particles).
+  const std::string mc = "\n[monte_carlo]\nerosion_particles = 4096\nclamping_particles = 4096\n";
+  std::string text = kPaper;
+  const std::string from = "kp = 6.0e10 ";
+  REQUIRE(text.find(from) != std::string::npos);
+  text.replace(text.find(from), from.size(), "kp = 6.5e10 ");
+  const Config c = load_config_string(text + mc, "paper-kp0.toml");
+  const Config c0 = load_config_string(kPaper + mc, "paper-mc.toml");
+  REQUIRE(c.valve.kp == 6.5e10);
+  const ServiceLife det = deterministic_service_life(degradation_model(c), c.life.trajectory);
+  const ServiceLife det0 = deterministic_service_life(degradation_model(c0), c0.life.trajectory);
+  // The target kp_crit*6/6.5 lies lower on the curve: a longer life than at kp0 = kp(0)
+  // (8,857 -> 9,710 flights); the unscaled `life` of before gave det0 for both.
+  CHECK(det.flights > 1.05 * det0.flights);
+  const RunResult r = run(c, {64, 3, 0, "monte_carlo"});
+  CHECK(r.accumulator.moments().mean == Approx(det.flights).epsilon(0.002));
+  CHECK(r.accumulator.mode_count(FailureMode::erosion) == 64);
+}
+
 TEST_CASE("the mean compound-Poisson friction equals Eq. 47 and the sampled integrals converge",
           "[monte_carlo]") {
   const Config c = load_config_string(single_class_config("", 64), "single.toml");

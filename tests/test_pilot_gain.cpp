@@ -183,6 +183,39 @@ TEST_CASE("non-monotone or malformed gain curves are invalid input", "[pilot_gai
   CHECK_THROWS_AS(make_eq32_gain(early), std::invalid_argument);
 }
 
+TEST_CASE("Eq. 32 needs K > 2 at e0: max(0, B - c) < e0 < B", "[pilot_gain]") {
+  // c < B: B - c = 0.093 mm > 0 > B - 2c, so K = 2c/(B - e0) = 2 at e0 = B - c and
+  // 1 < K < 2 (Eq. 32's kp < 0) below it, e.g. K = 0.4/0.243 = 1.65 at e0 = 0.05 mm.
+  Eq32Params g{21e6, 0.293 * kMm, 0.2 * kMm, 0.0, kPi / 4};
+  for (const double e0 : {0.05 * kMm, g.B - g.c, g.B}) {
+    INFO("e0 = " << e0 / kMm << " mm");
+    g.e0 = e0;
+    CHECK_THROWS_WITH(make_eq32_gain(g), Catch::Contains("max(0, B - c) < e0 < B (K > 2)"));
+  }
+  // Just above B - c K > 2 holds, and the next rule (e0 at or past Eq. 32's maximum) speaks.
+  g.e0 = (g.B - g.c) * (1.0 + 1e-9);
+  CHECK_THROWS_WITH(make_eq32_gain(g), Catch::Contains("before the maximum"));
+  g.e0 = gain_peak_spacing(g);
+  CHECK(position_ratio(g, g.e0) > 2.0);
+  CHECK_NOTHROW(make_eq32_gain(g));
+}
+
+TEST_CASE("the gain model scaled to the valve's kp0: Le,crit by hand", "[pilot_gain]") {
+  // Linear curve kp(Le) = 6e10 - 2e10 Le/(0.1 mm). A valve with kp0 = 6.5e10 has
+  // kp0 kp(Le)/kp(0) and reaches kp_crit = 5e10 where kp(Le) = 5e10*6/6.5 = 60/13 e10, i.e.
+  // Le = (6 - 60/13)/2 * 0.1 mm = 9/130 mm (unscaled: 0.05 mm).
+  const PilotGainModel m = make_curve_gain({0.0, 0.1 * kMm}, {6e10, 4e10});
+  CHECK(scaled_gain_target(5e10, 6e10, 6.5e10) == Approx(60.0 / 13.0 * 1e10).epsilon(1e-15));
+  const double le = valve_critical_erosion_length(m, 5e10, 6.5e10);
+  CHECK(le == Approx(9.0 / 130.0 * kMm).epsilon(1e-10));
+  CHECK(6.5e10 * pilot_gain(m, le) / 6e10 == Approx(5e10).epsilon(1e-10));
+  // kp0 = kp(0): the curve itself.
+  CHECK(valve_critical_erosion_length(m, 5e10, 6e10) == Approx(0.05 * kMm).epsilon(1e-10));
+  // kp0 <= kp_crit: failed unworn; kp_crit <= 0: no gain loss fails.
+  CHECK(valve_critical_erosion_length(m, 5e10, 4.5e10) == 0.0);
+  CHECK(std::isinf(valve_critical_erosion_length(m, -1e9, 6.5e10)));
+}
+
 TEST_CASE("Eq. 32 model: inverse round trip and domain", "[pilot_gain]") {
   const PilotGainModel m = make_eq32_gain(kGeom);
   // Domain ends where e reaches B: Le = (0.293 - 0.14)/2 mm at 45 deg.

@@ -485,7 +485,7 @@ const SampleClassState& LifeEvaluator::class_state(int class_code, Workspace& w,
   // Eq. 49 (static path) at the mean friction, then the gain model (scaled to kp0).
   c.critical_pressure_gain = w.kp_crit_at_zero + w.kp_crit_slope * c.mean_friction;
   Workspace::Length& len = w.lengths[slot];
-  len.target = c.critical_pressure_gain * w.gain_at_zero / m.valve.kp;
+  len.target = scaled_gain_target(c.critical_pressure_gain, w.gain_at_zero, m.valve.kp);
   len.lower = length_bounds_ && !exact_tail ? length_bounds_->at(len.target) : -kInf;
   len.exact = !(len.lower > 0.0);  // no usable bound: solve now
   c.critical_erosion_length = len.exact ? critical_erosion_length(m.gain, len.target)
