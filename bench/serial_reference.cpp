@@ -145,7 +145,7 @@ SampleResult SerialReference::evaluate(std::uint64_t index, const std::vector<do
     const double le_crit =
         critical_erosion_length(m.gain, scaled_gain_target(kp_crit, gain0, m.valve.kp));
     const double rate = unit_rate * particle_mass_flow(e, GjbClass{code});
-    s = ClassState{p_stick, le_crit, m.erosion_time_per_flight * rate / m.wear_density};
+    s = ClassState{p_stick, le_crit, wear_per_flight(m, rate)};
     return *s;
   };
 

@@ -15,6 +15,10 @@ double class_particles_per_m3(int class_code) {
   return gjb420b_counts_per_100mL(GjbClass{class_code})[0] * kPer100mLToPerM3;
 }
 
+double wear_per_flight(const DegradationModel& m, double erosion_rate) {
+  return m.erosion_time_per_flight * erosion_rate / m.wear_density;  // Eq. 50's T0*E_i/rho
+}
+
 ClassLevel evaluate_class_level(const DegradationModel& m, int class_code) {
   ClassLevel c{};
   c.class_code = class_code;
@@ -32,7 +36,7 @@ ClassLevel evaluate_class_level(const DegradationModel& m, int class_code) {
   const ErosionKernel kernel = make_erosion_kernel(m.erosion, m.erosion.operating_offset);
   c.erosion_rate = erosion_rate_quadrature(kernel, m.erosion.size,
                                            particle_mass_flow(m.erosion, GjbClass{class_code}));
-  c.erosion_per_flight = m.erosion_time_per_flight * c.erosion_rate / m.wear_density;
+  c.erosion_per_flight = wear_per_flight(m, c.erosion_rate);
   c.erosion_life = single_class_erosion_life(c.critical_erosion_length, c.erosion_per_flight);
   // Eqs. 53-54: a class whose friction exceeds Fmax is not survivable at all.
   // A friction at which even the unworn valve fails Eq. 49 (Le,crit = 0) counts as clamping.

@@ -49,6 +49,9 @@ struct ClassLevel {
 
 ClassLevel evaluate_class_level(const DegradationModel& m, int class_code);
 
+// Wear depth per flight T0*E/rho of Eq. 50 at a peak erosion rate E [kg/(m²·s)] -> [m].
+double wear_per_flight(const DegradationModel& m, double erosion_rate);
+
 // Service life along a deterministic trajectory (progressive or list): the walk of
 // models/life.hpp with each interval's class level.
 ServiceLife deterministic_service_life(const DegradationModel& m, const TrajectoryParams& t);

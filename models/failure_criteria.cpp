@@ -215,7 +215,7 @@ CriterionValues critical_values(const ValveParams& v, const Demand& demand,
                                 DegradationParameter param, const CriticalSearch& search) {
   assert(search.scan_points >= 1);
   const bool falling = param == DegradationParameter::kp;
-  const double drive = v.Av * v.kp * steady_deflection(v, demand.current);
+  const double drive = steady_drive_force(v, demand.current);
   const double lo = falling ? search.lo.value_or(0.01 * v.kp) : search.lo.value_or(v.Ff1);
   const double hi = falling ? search.hi.value_or(v.kp) : search.hi.value_or(std::max(drive, v.Ff1));
   const int cells = hi > lo ? search.scan_points : 0;
@@ -263,9 +263,9 @@ double critical_pressure_gain_static(const ValveParams& v, const Demand& demand,
 
 double critical_friction_static(const ValveParams& v, const Demand& demand,
                                 const FailureCriteria& criteria) {
-  const double xf = steady_deflection(v, demand.current);
   const double Ps_crit = (1.0 - criteria.steady_state_error_max) * demand.pressure;
-  return v.Av * v.kp * xf - v.Af * (Ps_crit - v.Pr) - v.Ff2 - v.Kh * v.x0;  // Eq. 5 at rest
+  return steady_drive_force(v, demand.current) - v.Af * (Ps_crit - v.Pr) - v.Ff2 -
+         v.Kh * v.x0;  // Eq. 5 at rest
 }
 
 double kp_crit_static(const ValveParams& v, const Demand& demand, const FailureCriteria& criteria,

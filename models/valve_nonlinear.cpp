@@ -227,11 +227,15 @@ double steady_deflection(const ValveParams& v, double ic) {
   return v.r * v.Kt * ic / (v.Ka - v.Km);  // Eqs. 2-3 at rest
 }
 
+double steady_drive_force(const ValveParams& v, double ic) {
+  return v.Av * v.kp * steady_deflection(v, ic);
+}
+
 NonlinearSteadyState nonlinear_steady_state(const ValveParams& v, double ic,
                                             const NonlinearOptions& opt) {
   const double xf = steady_deflection(v, ic);
-  const double drive = v.Av * v.kp * xf - v.Ff();  // Eq. 4-6: dP*Av - Ff
-  const auto spool_at = [&](double Ps) {           // Eq. 5 at rest, within the stops
+  const double drive = steady_drive_force(v, ic) - v.Ff();  // Eq. 4-6: dP*Av - Ff
+  const auto spool_at = [&](double Ps) {                    // Eq. 5 at rest, within the stops
     const double f = drive - (Ps - v.Pr) * v.Af;
     if (v.Kh == 0.0) return f > 0.0 ? v.stroke : (f < 0.0 ? -v.stroke : 0.0);
     return std::clamp(f / v.Kh, -v.stroke, v.stroke);

@@ -47,6 +47,10 @@ double orifice_flow(const ValveParams& v, double xv, double Ps, double laminar_f
 // Steady deflector displacement xf = r*Kt*ic/(Ka - Km) (Eqs. 2-3 at rest) [m].
 double steady_deflection(const ValveParams& v, double ic);
 
+// Steady drive force on the spool Av*kp*xf (Eqs. 2-4 at rest: dP = kp*xf on Av) [N]: Eq. 54's
+// default Fmax and the top of the Ff1 scan of Eq. 49.
+double steady_drive_force(const ValveParams& v, double ic);
+
 // Steady state of the nonlinear model with constant friction (the spool force balance of
 // Eq. 5 at rest, exact for FrictionModel::constant):
 // - if the spool is still open (xv > x0) with Ps = Ph, the cavity fills to Ph (saturated);

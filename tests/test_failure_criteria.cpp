@@ -184,6 +184,21 @@ TEST_CASE("Eq. 49's steady-state error is signed: an output above the demand nev
   CHECK_FALSE(cv.intervals.steady_state_error[0].to_range_end);
 }
 
+TEST_CASE("the steady drive force Av kp xf is Eq. 54's 165 N and the top of the Ff1 scan",
+          "[criteria]") {
+  // Baseline: xf = r Kt ic/(Ka - Km) = 0.012*2.122*0.06/25 m, Av kp xf = 4.5e-5*6e10*xf
+  // = 165.007 N (the Fmax of configs/baseline.toml's comment).
+  const Config c = load_config(kBaseline);
+  const double drive = steady_drive_force(c.valve, c.demand.current);
+  CHECK(drive == Approx(4.5e-5 * 6e10 * 0.012 * 2.122 * 0.06 / 25.0).epsilon(1e-12));
+  CHECK(drive == Approx(165.007).epsilon(1e-5));
+  CriticalSearch search;
+  search.model = ValveModel::linear;
+  const CriterionValues cv =
+      critical_values(c.valve, c.demand, c.criteria, c.solver, DegradationParameter::Ff1, search);
+  CHECK(cv.scan_hi == drive);
+}
+
 TEST_CASE("steadiness: a response still creeping at the horizon is not steady", "[metrics]") {
   // First order y = 1 - exp(-t/tau), 2 % band (half-width 0.02 of the final value).
   // tau = 5 ms over 0.15 s: steady value and its value at 75 ms agree to ~1e-7.

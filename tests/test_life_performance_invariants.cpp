@@ -163,7 +163,7 @@ DirectSample direct_sample(const Config& c, const PreparedRun& run, std::uint64_
     s.critical_erosion_length = critical_erosion_length(
         m.gain, scaled_gain_target(s.critical_pressure_gain, gain0, m.valve.kp));
     s.erosion_rate = out.erosion_rate_per_mass_flow * direct_mass_flow(m.erosion, code);
-    s.erosion_per_flight = m.erosion_time_per_flight * s.erosion_rate / m.wear_density;
+    s.erosion_per_flight = wear_per_flight(m, s.erosion_rate);
     s.evaluated = true;
     return states.emplace(code, s).first->second;
   };

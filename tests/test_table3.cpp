@@ -58,3 +58,12 @@ TEST_CASE("Table 3 service life along the documented trajectory", "[table3]") {
   CHECK(s.flights == Approx(8857).epsilon(0.001));  // servolife's value (regression)
   CHECK(s.flights == Approx(8812).epsilon(0.01));   // the paper's figure, 1 % band
 }
+
+TEST_CASE("Eq. 50's wear per flight is T0 E/rho", "[table3]") {
+  // Fig. 24: T0 = 20 min of erosion per flight; rho = 1070 kg/m³ (the config's wear_density).
+  const DegradationModel m = degradation_model(load_config(kConfig));
+  REQUIRE(m.erosion_time_per_flight == Approx(1200.0).epsilon(1e-12));
+  CHECK(wear_per_flight(m, 1e-9) == Approx(1200.0 * 1e-9 / 1070.0).epsilon(1e-15));
+  const ClassLevel l = evaluate_class_level(m, 7);
+  CHECK(l.erosion_per_flight == wear_per_flight(m, l.erosion_rate));
+}

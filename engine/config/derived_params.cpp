@@ -38,7 +38,7 @@ std::vector<DerivedDefinition> make_definitions() {
         "valve.torque_motor.Kt", "valve.torque_motor.Ka", "valve.torque_motor.Km",
         "demand.current_mA"},
        [](const ValveParams& v, const Demand& d, const ClampingParams&) {
-         return v.Av * v.kp * steady_deflection(v, d.current);  // Eq. 54's Fmax = Av·kp0·xf
+         return steady_drive_force(v, d.current);  // Eq. 54's Fmax = Av·kp0·xf
        },
        1.0, [](const DegradationModel& m) { return m.max_friction; },
        [](DegradationModel& m, double x) { m.max_friction = x; }, false, nullptr},
