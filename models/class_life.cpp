@@ -15,6 +15,10 @@ double class_particles_per_m3(int class_code) {
   return gjb420b_counts_per_100mL(GjbClass{class_code})[0] * kPer100mLToPerM3;
 }
 
+double wear_per_flight(const DegradationModel& m, double erosion_rate) {
+  return m.erosion_time_per_flight * erosion_rate / m.wear_density;  // Eq. 50's T0*E_i/rho
+}
+
 ClassLevel evaluate_class_level(const DegradationModel& m, int class_code) {
   ClassLevel c{};
   c.class_code = class_code;
@@ -25,12 +29,14 @@ ClassLevel evaluate_class_level(const DegradationModel& m, int class_code) {
   c.sticking_force = clamping_friction(m.clamping, force);
   // Eq. 49: the pilot gain at which the valve with this friction fails.
   c.critical_pressure_gain = kp_crit_static(m.valve, m.demand, m.criteria, c.sticking_force);
-  c.critical_erosion_length = critical_erosion_length(m.gain, c.critical_pressure_gain);
+  // The gain model scaled to the valve's healthy gain kp0, as in the Monte-Carlo life.
+  c.critical_erosion_length =
+      valve_critical_erosion_length(m.gain, c.critical_pressure_gain, m.valve.kp);
   // Eq. 29 at the class's particle mass flow, then Eq. 50.
   const ErosionKernel kernel = make_erosion_kernel(m.erosion, m.erosion.operating_offset);
   c.erosion_rate = erosion_rate_quadrature(kernel, m.erosion.size,
                                            particle_mass_flow(m.erosion, GjbClass{class_code}));
-  c.erosion_per_flight = m.erosion_time_per_flight * c.erosion_rate / m.wear_density;
+  c.erosion_per_flight = wear_per_flight(m, c.erosion_rate);
   c.erosion_life = single_class_erosion_life(c.critical_erosion_length, c.erosion_per_flight);
   // Eqs. 53-54: a class whose friction exceeds Fmax is not survivable at all.
   // A friction at which even the unworn valve fails Eq. 49 (Le,crit = 0) counts as clamping.
