@@ -2,7 +2,6 @@
 
 #include <array>
 #include <cmath>
-#include <limits>
 #include <numbers>
 
 #include "distributions/cleanliness.hpp"
@@ -16,13 +15,12 @@
 #include "models/failure_criteria.hpp"
 #include "models/life.hpp"
 #include "models/pilot_gain.hpp"
+#include "models/sticking.hpp"
 #include "models/trajectory.hpp"
 
 namespace servolife::serial {
 
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool any_input_in(const std::vector<UncertainInput>& inputs, InputGroup g) {
   for (const auto& in : inputs) {
@@ -152,20 +150,11 @@ SampleResult SerialReference::evaluate(std::uint64_t index, const std::vector<do
   const TrajectoryParams& t = sm.trajectory;
   SampleRng sticking = make_rng(seed, index, Stream::trapped_counts);
   SampleRng moves = make_rng(seed, index, Stream::trajectory);
-  int current = t.start_class;
-  const ServiceLife life =
-      walk_service_life(t.flights_per_interval, t.horizon, [&](std::uint64_t j) {
-        if (t.kind == TrajectoryKind::markov) {
-          if (j > 0) current = markov_next_class(t, current, j, uniform_open(moves));
-        } else {
-          current = class_at(t, j);
-        }
+  const ServiceLife life = walk_trajectory(
+      t, [&] { return uniform_open(moves); },
+      [&](int current) {
         const ClassState& s = state(current);
-        const double p = s.sticking_probability;
-        const double ur = uniform_open(sticking);
-        const double first = !(p > 0.0) ? kInf
-                             : p >= 1.0 ? 1.0
-                                        : 1.0 + std::floor(std::log(ur) / std::log1p(-p));
+        const double first = first_sticking_flight(s.sticking_probability, uniform_open(sticking));
         return IntervalConditions{current, s.erosion_per_flight, s.critical_erosion_length, first};
       });
   return {life.flights, static_cast<FailureMode>(life.mode), life.censored, life.failure_class};

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "models/trajectory.hpp"
+
 namespace servolife {
 
 enum class LimitingMode : std::uint8_t { erosion = 0, clamping = 1, none = 2 };
@@ -71,6 +73,18 @@ ServiceLife walk_service_life(double flights_per_interval, double horizon, Inter
     flown += length;
   }
   return {horizon, LimitingMode::none, true, current_class, wear};
+}
+
+// walk_service_life along the trajectory t: interval j's class by trajectory_class (Markov
+// moves from `move_uniform()`), its conditions from `at_class(class_code)`.
+template <class MoveUniform, class AtClass>
+ServiceLife walk_trajectory(const TrajectoryParams& t, MoveUniform&& move_uniform,
+                            AtClass&& at_class) {
+  int current = t.start_class;
+  return walk_service_life(t.flights_per_interval, t.horizon, [&](std::uint64_t j) {
+    current = trajectory_class(t, current, j, move_uniform);
+    return at_class(current);
+  });
 }
 
 }  // namespace servolife

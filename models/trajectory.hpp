@@ -38,4 +38,13 @@ int class_at(const TrajectoryParams& t, std::uint64_t j);
 // reset_every through `j`, the index of the interval being entered).
 int markov_next_class(const TrajectoryParams& t, int current, std::uint64_t j, double u);
 
+// One step of the trajectory: the class of interval j given `previous`, the class of interval
+// j - 1 (start_class for j = 0). A Markov move (j >= 1) takes one uniform in (0, 1) from
+// `uniform()`, called only then; the deterministic kinds draw nothing.
+template <class Uniform>
+int trajectory_class(const TrajectoryParams& t, int previous, std::uint64_t j, Uniform&& uniform) {
+  if (t.kind != TrajectoryKind::markov) return class_at(t, j);
+  return j == 0 ? t.start_class : markov_next_class(t, previous, j, uniform());
+}
+
 }  // namespace servolife

@@ -26,6 +26,8 @@
 #include "models/erosion.hpp"
 #include "models/failure_criteria.hpp"
 #include "models/filter_cake.hpp"
+#include "models/life.hpp"
+#include "models/sticking.hpp"
 
 using namespace servolife;
 
@@ -170,20 +172,11 @@ DirectSample direct_sample(const Config& c, const PreparedRun& run, std::uint64_
   const TrajectoryParams& t = sm.trajectory;
   SampleRng sticking = make_rng(seed, index, Stream::trapped_counts);
   SampleRng moves = make_rng(seed, index, Stream::trajectory);
-  int current = t.start_class;
-  const ServiceLife life =
-      walk_service_life(t.flights_per_interval, t.horizon, [&](std::uint64_t j) {
-        if (t.kind == TrajectoryKind::markov) {
-          if (j > 0) current = markov_next_class(t, current, j, uniform_open(moves));
-        } else {
-          current = class_at(t, j);
-        }
+  const ServiceLife life = walk_trajectory(
+      t, [&] { return uniform_open(moves); },
+      [&](int current) {
         const SampleClassState& s = state(current);
-        const double p = s.sticking_probability;
-        const double ur = uniform_open(sticking);
-        const double first = !(p > 0.0) ? kInf
-                             : p >= 1.0 ? 1.0
-                                        : 1.0 + std::floor(std::log(ur) / std::log1p(-p));
+        const double first = first_sticking_flight(s.sticking_probability, uniform_open(sticking));
         return IntervalConditions{current, s.erosion_per_flight, s.critical_erosion_length, first};
       });
   out.classes.assign(states.begin(), states.end());

@@ -1,11 +1,15 @@
-// The service-life walk along a contamination trajectory (models/life.hpp, models/trajectory.hpp).
+// The service-life walk along a contamination trajectory (models/life.hpp, models/trajectory.hpp)
+// and the first sticking flight (models/sticking.hpp).
 // Expected values are worked by hand from Eq. 50 and the spec's reading of Eqs. 50-54.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "models/life.hpp"
+#include "models/sticking.hpp"
 #include "models/trajectory.hpp"
 
 using namespace servolife;
@@ -118,4 +122,117 @@ TEST_CASE("a class whose friction alone fails the valve is a clamping failure", 
   });
   CHECK(life.flights == 1000.0);
   CHECK(life.mode == LimitingMode::clamping);
+}
+
+TEST_CASE("the first sticking flight is geometric in p", "[life][sticking]") {
+  // p <= 0: never; p >= 1: the first flight of the interval.
+  CHECK(std::isinf(first_sticking_flight(0.0, 0.5)));
+  CHECK(std::isinf(first_sticking_flight(-0.1, 0.5)));
+  CHECK(first_sticking_flight(1.0, 0.5) == 1.0);
+  CHECK(first_sticking_flight(1.5, 1e-300) == 1.0);
+  // p = 1/4: u in (3/4, 1) sticks in flight 1 (probability p), u = 0.7 in flight 2
+  // (ln 0.7 / ln 0.75 = 1.24), u = 0.5 in flight 3 (2.41).
+  CHECK(first_sticking_flight(0.25, 0.9) == 1.0);
+  CHECK(first_sticking_flight(0.25, 0.7) == 2.0);
+  CHECK(first_sticking_flight(0.25, 0.5) == 3.0);
+  // The precomputed-log form is the same function.
+  CHECK(first_sticking_flight(0.01, std::log1p(-0.01), 0.3) == first_sticking_flight(0.01, 0.3));
+  // Over uniforms on a midpoint grid the mean is the geometric mean 1/p and
+  // P(first > n) = (1 - p)^n.
+  for (const double p : {0.5, 0.05, 0.002}) {
+    constexpr int kN = 200000;
+    double sum = 0.0;
+    int beyond = 0;
+    const int n = static_cast<int>(std::ceil(0.7 / p));
+    for (int k = 0; k < kN; ++k) {
+      const double f = first_sticking_flight(p, (k + 0.5) / kN);
+      sum += f;
+      beyond += f > n;
+    }
+    INFO("p = " << p);
+    CHECK(sum / kN == Approx(1.0 / p).epsilon(2e-3));
+    CHECK(static_cast<double>(beyond) / kN == Approx(std::pow(1.0 - p, n)).epsilon(1e-3));
+  }
+}
+
+TEST_CASE("a Markov trajectory step follows its transition matrix", "[trajectory]") {
+  // p_up = 0.3, p_down = 0.2 between classes 5 and 8: from 6 the row (5, 6, 7) is
+  // (0.2, 0.5, 0.3); from the bounds the blocked move stays.
+  TrajectoryParams t;
+  t.kind = TrajectoryKind::markov;
+  t.p_up = 0.3;
+  t.p_down = 0.2;
+  t.min_class = 5;
+  t.max_class = 8;
+  t.start_class = 6;
+  constexpr int kN = 100000;
+  for (const int from : {5, 6, 8}) {
+    std::array<int, 13> to{};
+    for (int k = 0; k < kN; ++k) {
+      const double u = (k + 0.5) / kN;
+      ++to[static_cast<std::size_t>(trajectory_class(t, from, 1, [&] { return u; }))];
+    }
+    const auto share = [&](int c) {
+      return static_cast<double>(to[static_cast<std::size_t>(c)]) / kN;
+    };
+    INFO("from " << from);
+    if (from == 6) {
+      CHECK(share(5) == Approx(0.2).margin(1e-4));
+      CHECK(share(6) == Approx(0.5).margin(1e-4));
+      CHECK(share(7) == Approx(0.3).margin(1e-4));
+    } else if (from == 5) {
+      CHECK(share(5) == Approx(0.7).margin(1e-4));  // stay 0.5 + blocked down 0.2
+      CHECK(share(6) == Approx(0.3).margin(1e-4));
+    } else {
+      CHECK(share(8) == Approx(0.8).margin(1e-4));  // stay 0.5 + blocked up 0.3
+      CHECK(share(7) == Approx(0.2).margin(1e-4));
+    }
+  }
+}
+
+TEST_CASE("the trajectory step draws a uniform only for a Markov move", "[trajectory]") {
+  TrajectoryParams t;
+  t.kind = TrajectoryKind::markov;
+  t.p_up = 1.0;
+  t.start_class = 6;
+  t.max_class = 12;
+  int draws = 0;
+  const auto u = [&] {
+    ++draws;
+    return 0.5;
+  };
+  CHECK(trajectory_class(t, 9, 0, u) == 6);  // interval 0: the start class, no draw
+  CHECK(draws == 0);
+  CHECK(trajectory_class(t, 6, 1, u) == 7);
+  CHECK(draws == 1);
+  t.kind = TrajectoryKind::progressive;  // 6, 7, 8, ...
+  CHECK(trajectory_class(t, 0, 2, u) == 8);
+  CHECK(draws == 1);
+  // The walk sees interval j at class_at(t, j) and ends at the first sticking flight.
+  std::vector<int> seen;
+  const ServiceLife life = walk_trajectory(t, u, [&](int code) {
+    seen.push_back(code);
+    return IntervalConditions{code, 0.0, 1.0, code == 9 ? 10.0 : kInf};
+  });
+  CHECK(seen == std::vector<int>{6, 7, 8, 9});
+  CHECK(life.flights == 3 * 1000.0 + 9.0);
+  CHECK(life.mode == LimitingMode::clamping);
+  CHECK(draws == 1);
+}
+
+TEST_CASE("the translated-gamma tail bound is above the tail", "[sticking]") {
+  // Gamma-shaped (skewed), symmetric (normal branch) and degenerate sums; the bound must hold
+  // everywhere the engine uses it to skip p_stick.
+  for (const double third : {0.0, 1e-3, 0.5, 5.0}) {
+    for (double x = -5.0; x <= 30.0; x += 0.25) {
+      const double tail = compound_poisson_tail(4.0, 2.0, third, x);
+      INFO("k3 = " << third << " x = " << x);
+      CHECK(compound_poisson_tail_bound(4.0, 2.0, third, x) >= tail);
+      CHECK(tail >= 0.0);
+      CHECK(tail <= 1.0);
+    }
+  }
+  CHECK(compound_poisson_tail(3.0, 0.0, 0.0, 2.0) == 1.0);  // no variance: a step at the mean
+  CHECK(compound_poisson_tail(3.0, 0.0, 0.0, 4.0) == 0.0);
+  CHECK(compound_poisson_tail(3.0, 1.0, 0.0, 3.0) == Approx(0.5));  // normal: half above mean
 }

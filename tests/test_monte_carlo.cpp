@@ -21,6 +21,7 @@
 #include "engine/run/run_setup.hpp"
 #include "engine/run/summary.hpp"
 #include "models/class_life.hpp"
+#include "models/sticking.hpp"
 
 using namespace servolife;
 

@@ -5,12 +5,12 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
+#include <optional>
 #include <tuple>
 
 #include <fmt/format.h>
-#include <boost/math/special_functions/erf.hpp>
-#include <boost/math/special_functions/gamma.hpp>
 
 #include "distributions/cleanliness.hpp"
 #include "distributions/modified_lognormal.hpp"
@@ -19,8 +19,13 @@
 #include "engine/config/derived_params.hpp"
 #include "engine/mc/random_streams.hpp"
 #include "models/clamping.hpp"
+#include "models/erosion.hpp"
+#include "models/filter_cake.hpp"
+#include "models/life.hpp"
+#include "models/trajectory.hpp"
 #include "models/failure_criteria.hpp"
 #include "models/pilot_gain.hpp"
+#include "models/sticking.hpp"
 
 namespace servolife {
 
@@ -64,34 +69,6 @@ std::string invalid_reason(const SampleModel& m) {
   return {};
 }
 
-// First flight (1-based) of an interval in which a spool with per-flight sticking
-// probability p sticks: geometric, by inversion of one uniform (log1m_p = log1p(-p)).
-double geometric_first_flight(double p, double log1m_p, double u) {
-  if (!(p > 0.0)) return kInf;
-  if (p >= 1.0) return 1.0;
-  return 1.0 + std::floor(std::log(u) / log1m_p);
-}
-
-// An upper bound of compound_poisson_tail(mean, variance, third_cumulant, x) from elementary
-// functions, on the same translated gamma: Chernoff's Q(a, z) <= exp(-a (r - 1 - ln r)) for
-// r = z/a > 1, and erfc(w) <= exp(-w²) for w >= 0 on the normal branch; 1 where neither
-// applies (or r is too close to 1 for the difference to be accurate).
-double compound_poisson_tail_bound(double mean, double variance, double third_cumulant, double x) {
-  if (!(variance > 0.0)) return 1.0;
-  const double sd = std::sqrt(variance);
-  const double skew = third_cumulant / (variance * sd);
-  if (!(skew > 1e-8)) {
-    const double w = (x - mean) / (sd * std::numbers::sqrt2);
-    return w > 0.0 ? 0.5 * std::exp(-w * w) : 1.0;
-  }
-  const double shape = 4.0 / (skew * skew);
-  const double scale = 0.5 * sd * skew;
-  const double shift = mean - 2.0 * sd / skew;
-  const double excess = ((x - shift) / scale - shape) / shape;  // r - 1
-  if (!(excess > 1e-3)) return 1.0;
-  return std::exp(-shape * (excess - std::log1p(excess)));
-}
-
 // Uniforms u below this cannot make a spool whose per-flight sticking probability is at most
 // `bound` stick within an interval of at most M flights: 1 - u > 8(M + 1)·bound gives
 // |ln u| >= 1 - u > 4(M + 1)·2p >= 4(M + 1)|ln(1 - p)| for p <= 1/4, so the geometric first
@@ -104,6 +81,8 @@ double no_sticking_below(double bound, double flights_per_interval) {
 
 // Bins of the grid sum that are memoised per sample (bins beyond take the direct path).
 constexpr std::size_t kGridBins = 32;
+// Per-class slots, by GJB code.
+constexpr std::size_t kClassSlots = kGjbMaxCode - kGjbMinCode + 1;
 // Strata within this of a bin's cdf edge evaluate the quantile (see ClampingGrid).
 constexpr double kEdgeGuard = 1e-7;
 
@@ -114,7 +93,9 @@ constexpr double kEdgeGuard = 1e-7;
 // and particles of the bins j >= bins (grid diameter >= d_max) are skipped. Away from the
 // edges (by kEdgeGuard in u, where the quantile's rounding moves d by ~1e-15 relative, i.e.
 // u by < 1e-12) the comparison of u with the edges selects the same bin as the quantile.
-struct LifeEvaluator::ClampingGrid {
+namespace {
+
+struct ClampingGrid {
   std::size_t bins = 0;                     // bins whose grid diameter is below d_max
   std::array<double, kGridBins> upper_u{};  // F(e_{j+1}): upper cdf edge of bin j
   std::array<std::array<double, 4>, kGridBins> moments{};  // angular moments at e_j
@@ -125,7 +106,7 @@ struct LifeEvaluator::ClampingGrid {
 // x_j = x_lo + jΔ of (x_lo, x_hi) (the PCHIP part of the curve, between its last point and
 // kp(0)) the value at the first x_j >= x, less a relative margin far above the root's 2^-48
 // tolerance, is a lower bound of Le,crit(x).
-struct LifeEvaluator::LengthBounds {
+struct LengthBounds {
   static constexpr std::size_t kPoints = 256;
   static constexpr double kMargin = 1e-9;  // relative
   double x_lo = 0.0, x_hi = 0.0, inv_step = 0.0;
@@ -139,11 +120,9 @@ struct LifeEvaluator::LengthBounds {
   }
 };
 
-namespace {
-
-std::shared_ptr<const LifeEvaluator::LengthBounds> make_length_bounds(const PilotGainModel& g) {
+std::shared_ptr<const LengthBounds> make_length_bounds(const PilotGainModel& g) {
   if (g.kind != PilotGainKind::curve || g.kp.size() < 2) return nullptr;
-  auto b = std::make_shared<LifeEvaluator::LengthBounds>();
+  auto b = std::make_shared<LengthBounds>();
   b->x_lo = g.kp.back();
   b->x_hi = pilot_gain(g, 0.0);
   const double step = (b->x_hi - b->x_lo) / static_cast<double>(b->kPoints - 1);
@@ -157,7 +136,7 @@ std::shared_ptr<const LifeEvaluator::LengthBounds> make_length_bounds(const Pilo
 
 // The grid of (p, dist), or false when the sum is continuous or has too many bins.
 bool make_clamping_grid(const ClampingParams& p, const ModifiedLognormal& dist,
-                        LifeEvaluator::ClampingGrid& g) {
+                        ClampingGrid& g) {
   if (p.diameter_sum != DiameterSum::grid) return false;
   const double d_max = sensitive_diameter_max(p);
   std::size_t bins = 0;
@@ -174,23 +153,9 @@ bool make_clamping_grid(const ClampingParams& p, const ModifiedLognormal& dist,
 
 }  // namespace
 
-double compound_poisson_tail(double mean, double variance, double third_cumulant, double x) {
-  if (!(variance > 0.0)) return mean > x ? 1.0 : 0.0;
-  const double sd = std::sqrt(variance);
-  const double skew = third_cumulant / (variance * sd);
-  if (!(skew > 1e-8)) {
-    return 0.5 * boost::math::erfc((x - mean) / (sd * std::numbers::sqrt2));
-  }
-  // Translated gamma: shape 4/skew², scale sd*skew/2, shifted to match the mean.
-  const double shape = 4.0 / (skew * skew);
-  const double scale = 0.5 * sd * skew;
-  const double shift = mean - 2.0 * sd / skew;
-  const double z = (x - shift) / scale;
-  if (z <= 0.0) return 1.0;
-  return boost::math::gamma_q(shape, z);
-}
+namespace {
 
-struct LifeEvaluator::Workspace {
+struct Workspace {
   SampleModel model;  // the nominal model with the current sample's inputs (apply_inputs)
   std::vector<double> log_diameters;    // ln(d / 1 m) of the erosion particles
   std::optional<ErosionKernel> kernel;  // per-sample kernel when a kernel input is uncertain
@@ -225,8 +190,54 @@ struct LifeEvaluator::Workspace {
   std::array<Length, kClassSlots> lengths{};
 };
 
-LifeEvaluator::LifeEvaluator(SampleModel nominal, std::vector<UncertainInput> inputs,
-                             LifeEvaluatorSettings settings)
+}  // namespace
+
+struct LifeEvaluator::Impl {
+  Impl(SampleModel nominal, std::vector<UncertainInput> inputs, LifeEvaluatorSettings settings);
+
+  template <class Laps>  // Laps::lap(SampleStage): end of a stage (no-op outside bench)
+  SampleResult evaluate_sample(std::uint64_t seed, std::uint64_t index, const double* u,
+                               Workspace& w, SampleTrace* trace, Laps& laps) const;
+  template <class Laps>  // a batch of samples first, first + 1, ... (evaluate, evaluate_timed)
+  void evaluate_batch(std::uint64_t seed, std::uint64_t first, std::span<const double> u,
+                      std::span<SampleResult> out, BatchScratch& scratch, Laps& laps) const;
+  void apply_inputs(const double* u, Workspace& w, SampleTrace* trace) const;
+  double sample_erosion(std::uint64_t seed, std::uint64_t index, Workspace& w) const;
+  void sample_clamping(std::uint64_t seed, std::uint64_t index, Workspace& w) const;
+  std::array<double, 4> grid_moment_sum(const ClampingGrid& g, bool memoise, std::uint64_t seed,
+                                        std::uint64_t index, Workspace& w) const;
+  std::array<double, 4> direct_moment_sum(std::uint64_t seed, std::uint64_t index,
+                                          Workspace& w) const;
+  const SampleClassState& class_state(int class_code, Workspace& w, bool exact_tail) const;
+  double interval_sticking_flight(int class_code, Workspace& w, double u) const;
+  double critical_length_for_interval(int class_code, Workspace& w, double wear_bound) const;
+
+  SampleModel nominal_;
+  std::vector<UncertainInput> inputs_;
+  LifeEvaluatorSettings settings_;
+  bool dynamics_uncertain_ = false;
+  bool erosion_kernel_uncertain_ = false;
+  std::optional<ErosionKernel> shared_kernel_;  // when no kernel input is uncertain
+  // ln(-ln(1 - u)) of the erosion strata u = (k + U)/N, tabulated once for N
+  std::shared_ptr<const StratifiedReducedLogQuantile> erosion_strata_;
+  double kernel_C_ = 0.0;         // C the shared kernel was built with
+  double kp_crit_at_zero_ = 0.0;  // nominal kp_crit(Ff1) = a + b*Ff1
+  double kp_crit_slope_ = 0.0;
+  std::array<double, kClassSlots> class_particles_{};  // Nn of each class [1/m³]
+  bool clamping_uncertain_ = false;
+  bool mass_flow_uncertain_ = false;  // Rosin-Rammler shape or jet uncertain
+  // When no input they depend on is uncertain (else per sample, in the workspace):
+  std::optional<FilterCakeFactors> shared_cake_;
+  std::optional<ParticleMassFlowFactors> shared_mass_flow_;
+  std::shared_ptr<const ClampingGrid> shared_grid_;  // with every bin's moments; null if none
+  // Lower bounds of Le,crit(kp) on a kp grid, when no gain input is uncertain (else null): an
+  // interval whose wear cannot reach the bound needs no root of the gain curve.
+  std::shared_ptr<const LengthBounds> length_bounds_;
+  std::optional<double> shared_gain_at_zero_;  // kp(Le = 0), under the same condition
+};
+
+LifeEvaluator::Impl::Impl(SampleModel nominal, std::vector<UncertainInput> inputs,
+                         LifeEvaluatorSettings settings)
     : nominal_(std::move(nominal)),
       inputs_(std::move(inputs)),
       settings_(settings),
@@ -283,13 +294,12 @@ LifeEvaluator::LifeEvaluator(SampleModel nominal, std::vector<UncertainInput> in
   }
 }
 
-LifeEvaluator::~LifeEvaluator() = default;
 
 // w.model holds the nominal model, copied once per batch (evaluate, trace), with the previous
 // sample's inputs: every input's apply() assigns its field (and finish_inputs its derived
 // one), so applying all inputs gives the same model as a fresh copy of the nominal, without
 // copying its vectors and shared gain curve for every sample.
-void LifeEvaluator::apply_inputs(const double* u, Workspace& w, SampleTrace* trace) const {
+void LifeEvaluator::Impl::apply_inputs(const double* u, Workspace& w, SampleTrace* trace) const {
   for (std::size_t j = 0; j < inputs_.size(); ++j) {
     const double value = quantile(inputs_[j].distribution, u[j]);
     inputs_[j].definition->apply(w.model, value);
@@ -300,7 +310,7 @@ void LifeEvaluator::apply_inputs(const double* u, Workspace& w, SampleTrace* tra
 
 // Eq. 29 from sampled sizes: stratified mass quantiles u_k = (k + U_k)/N of Rosin-Rammler, in
 // ln d from the tabulated ln(-ln(1 - u_k)) (distributions/rosin_rammler_strata.hpp).
-double LifeEvaluator::sample_erosion(std::uint64_t seed, std::uint64_t index, Workspace& w) const {
+double LifeEvaluator::Impl::sample_erosion(std::uint64_t seed, std::uint64_t index, Workspace& w) const {
   const ErosionParams& e = w.model.degradation.erosion;
   const std::uint32_t n = settings_.erosion_particles;
   SampleRng rng = make_rng(seed, index, Stream::erosion_particles);
@@ -324,7 +334,7 @@ double LifeEvaluator::sample_erosion(std::uint64_t seed, std::uint64_t index, Wo
 // substream (clamping_stratum_jitter), so that a stratum lying inside one bin draws nothing;
 // in the continuous sum, where every stratum needs its quantile, the strata's jitters in
 // sequence from one stream.
-void LifeEvaluator::sample_clamping(std::uint64_t seed, std::uint64_t index, Workspace& w) const {
+void LifeEvaluator::Impl::sample_clamping(std::uint64_t seed, std::uint64_t index, Workspace& w) const {
   const ClampingParams& p = w.model.degradation.clamping;
   const ModifiedLognormal& dist = w.model.degradation.clamping_particles;
   const std::uint32_t n = settings_.clamping_particles;
@@ -359,7 +369,7 @@ std::uint32_t last_stratum_below(std::uint32_t k, std::uint32_t n, double x) {
 // [k/n, (k+1)/n], so the bin only moves up with k, the first stratum past the last edge ends
 // the sum, and a stratum inside one bin (by the guard) needs no uniform. (The stratum bounds
 // k·(1/n) are within 1e-16 of k/n, far inside the guard.)
-std::array<double, 4> LifeEvaluator::grid_moment_sum(const ClampingGrid& g, bool memoise,
+std::array<double, 4> LifeEvaluator::Impl::grid_moment_sum(const ClampingGrid& g, bool memoise,
                                                      std::uint64_t seed, std::uint64_t index,
                                                      Workspace& w) const {
   const ClampingParams& p = w.model.degradation.clamping;
@@ -407,7 +417,7 @@ std::array<double, 4> LifeEvaluator::grid_moment_sum(const ClampingGrid& g, bool
 
 // Every stratum's quantile: the continuous sum, and a grid with more bins than ClampingGrid
 // holds (memoised in w.bins as far as it reaches).
-std::array<double, 4> LifeEvaluator::direct_moment_sum(std::uint64_t seed, std::uint64_t index,
+std::array<double, 4> LifeEvaluator::Impl::direct_moment_sum(std::uint64_t seed, std::uint64_t index,
                                                        Workspace& w) const {
   const ClampingParams& p = w.model.degradation.clamping;
   const ModifiedLognormal& dist = w.model.degradation.clamping_particles;
@@ -442,7 +452,7 @@ std::array<double, 4> LifeEvaluator::direct_moment_sum(std::uint64_t seed, std::
 namespace {
 
 // p_stick of a class from its cumulants (translated gamma).
-void evaluate_sticking(LifeEvaluator::Workspace::Tail& tail, SampleClassState& c,
+void evaluate_sticking(Workspace::Tail& tail, SampleClassState& c,
                        double max_friction) {
   c.sticking_probability =
       compound_poisson_tail(tail.mean, tail.variance, tail.third, max_friction);
@@ -454,7 +464,7 @@ void evaluate_sticking(LifeEvaluator::Workspace::Tail& tail, SampleClassState& c
 
 // Per class: everything but p_stick is evaluated on the first visit; p_stick too when
 // `exact_tail` (trace), else only the Chernoff bound of it (first_sticking_flight).
-const SampleClassState& LifeEvaluator::class_state(int class_code, Workspace& w,
+const SampleClassState& LifeEvaluator::Impl::class_state(int class_code, Workspace& w,
                                                    bool exact_tail) const {
   const auto slot = static_cast<std::size_t>(class_code - kGjbMinCode);
   SampleClassState& c = w.classes[slot];
@@ -501,7 +511,7 @@ const SampleClassState& LifeEvaluator::class_state(int class_code, Workspace& w,
 // `wear_bound` of wear: the bound of LengthBounds when even M flights of this class's wear
 // cannot reach it (the walk then ends the interval exactly as with the true Le,crit >= bound:
 // to_erosion > M, no friction-alone failure), else the root of the gain curve (once).
-double LifeEvaluator::critical_length_for_interval(int class_code, Workspace& w,
+double LifeEvaluator::Impl::critical_length_for_interval(int class_code, Workspace& w,
                                                    double wear_bound) const {
   const auto slot = static_cast<std::size_t>(class_code - kGjbMinCode);
   Workspace::Length& len = w.lengths[slot];
@@ -520,13 +530,13 @@ double LifeEvaluator::critical_length_for_interval(int class_code, Workspace& w,
 // (the translated-gamma tail, Eqs. 47-48 cumulants) is evaluated on the first call that the
 // bound does not settle. +inf when the spool cannot stick within the interval: the walk
 // (models/life.hpp) then ends the interval exactly as with the geometric value, > M + 1.
-double LifeEvaluator::first_sticking_flight(int class_code, Workspace& w, double u) const {
+double LifeEvaluator::Impl::interval_sticking_flight(int class_code, Workspace& w, double u) const {
   const auto slot = static_cast<std::size_t>(class_code - kGjbMinCode);
   Workspace::Tail& tail = w.tails[slot];
   if (u < tail.no_sticking_below) return kInf;
   SampleClassState& c = w.classes[slot];
   if (!tail.exact) evaluate_sticking(tail, c, w.model.degradation.max_friction);
-  return geometric_first_flight(c.sticking_probability, tail.log1m_p, u);
+  return first_sticking_flight(c.sticking_probability, tail.log1m_p, u);
 }
 
 namespace {
@@ -553,7 +563,7 @@ struct StageLaps {
 }  // namespace
 
 template <class Laps>
-SampleResult LifeEvaluator::evaluate_sample(std::uint64_t seed, std::uint64_t index,
+SampleResult LifeEvaluator::Impl::evaluate_sample(std::uint64_t seed, std::uint64_t index,
                                             const double* u, Workspace& w, SampleTrace* trace,
                                             Laps& laps) const {
   apply_inputs(u, w, trace);
@@ -581,22 +591,17 @@ SampleResult LifeEvaluator::evaluate_sample(std::uint64_t seed, std::uint64_t in
   const TrajectoryParams& t = w.model.trajectory;
   SampleRng sticking = make_rng(seed, index, Stream::trapped_counts);
   SampleRng moves = make_rng(seed, index, Stream::trajectory);
-  int current = t.start_class;
   double wear_bound = 0.0;  // >= the walk's wear at the start of the interval
   const bool exact_tail = trace != nullptr;
-  const ServiceLife life =
-      walk_service_life(t.flights_per_interval, t.horizon, [&](std::uint64_t j) {
-        if (t.kind == TrajectoryKind::markov) {
-          if (j > 0) current = markov_next_class(t, current, j, uniform_open(moves));
-        } else {
-          current = class_at(t, j);
-        }
+  const ServiceLife life = walk_trajectory(
+      t, [&] { return uniform_open(moves); },
+      [&](int current) {
         const bool first_visit =
             !w.classes[static_cast<std::size_t>(current - kGjbMinCode)].evaluated;
         if (first_visit) laps.lap(SampleStage::walk);
         const SampleClassState& c = class_state(current, w, exact_tail);
         if (first_visit) laps.lap(SampleStage::critical_values);
-        const double first = first_sticking_flight(current, w, uniform_open(sticking));
+        const double first = interval_sticking_flight(current, w, uniform_open(sticking));
         if (trace) trace->intervals.emplace_back(current, first);
         const double length = critical_length_for_interval(current, w, wear_bound);
         wear_bound += c.erosion_per_flight * t.flights_per_interval;
@@ -621,7 +626,7 @@ SampleResult LifeEvaluator::evaluate_sample(std::uint64_t seed, std::uint64_t in
 }
 
 template <class Laps>
-void LifeEvaluator::evaluate_batch(std::uint64_t seed, std::uint64_t first,
+void LifeEvaluator::Impl::evaluate_batch(std::uint64_t seed, std::uint64_t first,
                                    std::span<const double> u, std::span<SampleResult> out,
                                    BatchScratch& scratch, Laps& laps) const {
   Workspace& w = scratch.workspace<Workspace>();
@@ -632,27 +637,45 @@ void LifeEvaluator::evaluate_batch(std::uint64_t seed, std::uint64_t first,
   }
 }
 
+LifeEvaluator::LifeEvaluator(SampleModel nominal, std::vector<UncertainInput> inputs,
+                             LifeEvaluatorSettings settings)
+    : impl_(std::make_unique<const Impl>(std::move(nominal), std::move(inputs), settings)) {}
+
+LifeEvaluator::~LifeEvaluator() = default;
+
+std::size_t LifeEvaluator::dimensions() const {
+  return impl_->inputs_.size();
+}
+
+const std::vector<UncertainInput>& LifeEvaluator::inputs() const {
+  return impl_->inputs_;
+}
+
+double LifeEvaluator::horizon() const {
+  return impl_->nominal_.trajectory.horizon;
+}
+
 void LifeEvaluator::evaluate(std::uint64_t seed, std::uint64_t first, std::span<const double> u,
                              std::span<SampleResult> out, BatchScratch& scratch) const {
   NoLaps laps;
-  evaluate_batch(seed, first, u, out, scratch, laps);
+  impl_->evaluate_batch(seed, first, u, out, scratch, laps);
 }
 
 void LifeEvaluator::evaluate_timed(std::uint64_t seed, std::uint64_t first,
                                    std::span<const double> u, std::span<SampleResult> out,
                                    BatchScratch& scratch, StageTimes& times) const {
   StageLaps laps{times};
-  evaluate_batch(seed, first, u, out, scratch, laps);
+  impl_->evaluate_batch(seed, first, u, out, scratch, laps);
 }
 
 SampleTrace LifeEvaluator::trace(std::uint64_t seed, std::uint64_t index,
                                  std::span<const double> u) const {
-  assert(u.size() == inputs_.size());
+  assert(u.size() == impl_->inputs_.size());
   Workspace w;
-  w.model = nominal_;
+  w.model = impl_->nominal_;
   SampleTrace t;
   NoLaps laps;
-  evaluate_sample(seed, index, u.data(), w, &t, laps);
+  impl_->evaluate_sample(seed, index, u.data(), w, &t, laps);
   return t;
 }
 
