@@ -104,7 +104,7 @@ BENCHMARK(BM_RosinRammlerStrataLogMass64);
 void BM_RosinRammlerDirectLogMass64(benchmark::State& state) {
   erosion_log_sizes_64(state, [](const RosinRammler& rr, const std::vector<double>& jitter,
                                  std::vector<double>& log_d) {
-    const double log_mean = std::log(rr.mean_diameter);
+    const double log_mean = std::log(rr.characteristic_diameter);
     for (std::uint32_t k = 0; k < 64; ++k) {
       log_d[k] = log_mean + stratum_reduced_log_quantile(k, 64, jitter[k]) / rr.spread;
     }

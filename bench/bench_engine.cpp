@@ -15,7 +15,7 @@
 #include "engine/stats/accumulator.hpp"
 #include "engine/mc/pipeline.hpp"
 #include "engine/mc/random_streams.hpp"
-#include "engine/stats/run_statistics.hpp"
+#include "engine/stats/life_statistics.hpp"
 #include "engine/mc/sampling_plan.hpp"
 
 using namespace servolife;

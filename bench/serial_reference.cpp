@@ -51,23 +51,13 @@ std::array<double, 4> clamping_moments(const ClampingParams& p, const ModifiedLo
   const auto bin_moments = [&](std::size_t bin) {
     return angular_moments(p, dist.d_ref + static_cast<double>(bin) * p.diameter_step);
   };
-  GridMomentRuns runs;
-  std::array<double, 4> s{};
-  for (std::uint32_t k = 0; k < n; ++k) {
-    // Grid: stratum k's own substream; continuous: one stream (random_streams.hpp).
-    const double jitter = grid ? clamping_stratum_jitter(seed, index, k) : uniform_open(rng);
-    const double d = quantile(dist, (k + jitter) / n);
-    if (grid) {
-      const auto bin = static_cast<std::size_t>(std::floor((d - dist.d_ref) / p.diameter_step));
-      if (dist.d_ref + static_cast<double>(bin) * p.diameter_step >= sensitive_diameter_max(p))
-        continue;  // never enters the clearance
-      runs.add(bin, 1.0, bin_moments);
-    } else if (d < sensitive_diameter_max(p)) {
-      const std::array<double, 4> m = angular_moments(p, d);
-      for (int i = 0; i < 4; ++i) s[i] += m[i];
-    }
-  }
-  if (grid) s = runs.finish(bin_moments);
+  // Grid: stratum k's own substream; continuous: one stream (random_streams.hpp).
+  std::array<double, 4> s = stratified_moment_sum(
+      p, dist, n,
+      [&](std::uint32_t k) {
+        return grid ? clamping_stratum_jitter(seed, index, k) : uniform_open(rng);
+      },
+      bin_moments);
   for (double& v : s) v /= n * std::numbers::pi;
   return s;
 }
@@ -146,18 +136,8 @@ SampleResult SerialReference::evaluate(std::uint64_t index, const std::vector<do
     return *s;
   };
 
-  // The walk along the trajectory (models/life.hpp); sticking flight geometric in p_stick.
-  const TrajectoryParams& t = sm.trajectory;
-  SampleRng sticking = make_rng(seed, index, Stream::trapped_counts);
-  SampleRng moves = make_rng(seed, index, Stream::trajectory);
-  const ServiceLife life = walk_trajectory(
-      t, [&] { return uniform_open(moves); },
-      [&](int current) {
-        const ClassState& s = state(current);
-        const double first = first_sticking_flight(s.sticking_probability, uniform_open(sticking));
-        return IntervalConditions{current, s.erosion_per_flight, s.critical_erosion_length, first};
-      });
-  return {life.flights, static_cast<FailureMode>(life.mode), life.censored, life.failure_class};
+  const ServiceLife life = walk_sample(sm.trajectory, seed, index, state);
+  return {life.flights, life.mode, life.censored, life.failure_class};
 }
 
 }  // namespace servolife::serial

@@ -11,7 +11,7 @@
 // for every class a sample visits, kp_crit from two static solves per sample, then the walk.
 // No batching, no per-bin or per-run caches, no Chernoff shortcut, no TBB; the plain
 // Accumulator::add per sample. The only thing hoisted out of the sample loop is the erosion
-// kernel (w(d) table, ~0.1 ms) when no kernel input is uncertain: building it per sample would
+// kernel (the w(d) table) when no kernel input is uncertain: building it per sample would
 // be a strawman. Same plan points and random streams as the engine (engine/mc/random_streams),
 // so every sample's result is bit-identical to LifeEvaluator's.
 #include <cstdint>
@@ -24,9 +24,31 @@
 #include "engine/run/run_setup.hpp"
 #include "engine/mc/sampling_plan.hpp"
 #include "engine/config/uncertain_inputs.hpp"
+#include "engine/mc/random_streams.hpp"
 #include "models/erosion.hpp"
+#include "models/life.hpp"
+#include "models/sticking.hpp"
+#include "models/trajectory.hpp"
 
 namespace servolife::serial {
+
+// The walk of one sample along trajectory t (models/life.hpp) with the per-class state
+// state(class_code) (sticking_probability, erosion_per_flight, critical_erosion_length): the
+// Markov moves from the trajectory stream, the first sticking flight of each interval from its
+// stream. Also the direct reference of tests/test_life_performance_invariants.cpp.
+template <class State>
+ServiceLife walk_sample(const TrajectoryParams& t, std::uint64_t seed, std::uint64_t index,
+                        State&& state) {
+  SampleRng sticking = make_rng(seed, index, Stream::first_sticking_flight);
+  SampleRng moves = make_rng(seed, index, Stream::trajectory);
+  return walk_trajectory(
+      t, [&] { return uniform_open(moves); },
+      [&](int code) {
+        const auto& s = state(code);
+        const double first = first_sticking_flight(s.sticking_probability, uniform_open(sticking));
+        return IntervalConditions{code, s.erosion_per_flight, s.critical_erosion_length, first};
+      });
+}
 
 class SerialReference {
  public:

@@ -149,7 +149,7 @@ double interpolate_cumulative(std::span<const std::pair<double, double>> points,
 
 // Particles per m^3 larger than d [m] (ISO 4402 basis), and between d1 < d2. Each call builds
 // the table points; per-sample code should keep cumulative_count_points() and call
-// interpolate_cumulative() (bench: ~75 ns per call here).
+// interpolate_cumulative().
 double particles_per_m3_above(const CleanlinessClass& c, double d);
 double particles_per_m3_between(const CleanlinessClass& c, double d1, double d2);
 

@@ -16,20 +16,20 @@ namespace servolife {
 namespace {
 
 // Boost's incomplete gamma and E1 evaluated in double (its default promotes to long double,
-// whose x87 arithmetic made this one call ~10 % of a Monte-Carlo sample): relative accuracy a
-// few ulp (tests/test_particle_distributions.cpp checks 1e-11 against quadrature).
+// whose x87 arithmetic is far slower in this per-sample call): relative accuracy a few ulp
+// (tests/test_particle_distributions.cpp checks 1e-11 against quadrature).
 using DoublePolicy = boost::math::policies::policy<boost::math::policies::promote_double<false>>;
 
 // The mass-weighted RR distribution is a Weibull with shape n and scale dbar (Eq. 27:
 // 1 - F(d) = exp(-(d/dbar)^n)).
 boost::math::weibull_distribution<double> mass_weibull(const RosinRammler& rr) {
-  assert(rr.mean_diameter > 0.0 && rr.spread > 0.0);
-  return boost::math::weibull_distribution<double>(rr.spread, rr.mean_diameter);
+  assert(rr.characteristic_diameter > 0.0 && rr.spread > 0.0);
+  return boost::math::weibull_distribution<double>(rr.spread, rr.characteristic_diameter);
 }
 
 // Reduced size x = (d/dbar)^n.
 double reduced(const RosinRammler& rr, double d) {
-  return std::pow(d / rr.mean_diameter, rr.spread);
+  return std::pow(d / rr.characteristic_diameter, rr.spread);
 }
 
 // Exponent of the number-weighted upper incomplete gamma: a = 1 - 3/n.
@@ -64,10 +64,10 @@ double mass_fraction_larger(const RosinRammler& rr, double d) {
 double mass_quantile(const RosinRammler& rr, double u) {
   assert(u >= 0.0 && u < 1.0);
   // Inverse of 1 - Y(d) = u (Eq. 27): d = dbar (-ln(1-u))^(1/n), the power as
-  // exp(ln(-ln(1-u))/n): glibc's log + exp cost 7 ns against pow's 11 (bench_transcendentals;
-  // this is the inner loop of the erosion particle sampling). Relative error about
+  // exp(ln(-ln(1-u))/n), cheaper than pow in this inner loop of the erosion particle sampling
+  // (bench/bench_transcendentals.cpp). Relative error about
   // (2 + |ln(-ln(1-u))|/n) ulp, below 30 ulp for every u in [2^-53, 1 - 2^-53].
-  return rr.mean_diameter * std::exp(std::log(-std::log1p(-u)) / rr.spread);
+  return rr.characteristic_diameter * std::exp(std::log(-std::log1p(-u)) / rr.spread);
 }
 
 double mass_density(const RosinRammler& rr, double d) {
@@ -92,7 +92,7 @@ double number_density(const RosinRammler& rr, double d, double d_min) {
   if (d < d_min) return 0.0;
   const double a = number_exponent(rr);
   const double norm =
-      upper_incomplete_gamma(a, reduced(rr, d_min)) / std::pow(rr.mean_diameter, 3.0);
+      upper_incomplete_gamma(a, reduced(rr, d_min)) / std::pow(rr.characteristic_diameter, 3.0);
   return mass_density(rr, d) / (d * d * d) / norm;
 }
 
@@ -117,7 +117,7 @@ double number_quantile(const RosinRammler& rr, double u, double d_min) {
       f, lo, hi, boost::math::tools::eps_tolerance<double>(std::numeric_limits<double>::digits - 3),
       iters);
   const double x = 0.5 * (r.first + r.second);
-  return rr.mean_diameter * std::pow(x, 1.0 / rr.spread);
+  return rr.characteristic_diameter * std::pow(x, 1.0 / rr.spread);
 }
 
 // E_number[d^3] = int f_m ds / int f_m s^-3 ds over [d_min, inf) = Y(d_min) dbar^3 / Gamma(a,
@@ -125,7 +125,7 @@ double number_quantile(const RosinRammler& rr, double u, double d_min) {
 double number_mean_volume(const RosinRammler& rr, double d_min) {
   assert(d_min > 0.0 || rr.spread > 3.0);
   const double x_min = reduced(rr, d_min);
-  const double mean_d3 = std::exp(-x_min) * std::pow(rr.mean_diameter, 3.0) /
+  const double mean_d3 = std::exp(-x_min) * std::pow(rr.characteristic_diameter, 3.0) /
                          upper_incomplete_gamma(number_exponent(rr), x_min);
   return std::numbers::pi / 6.0 * mean_d3;
 }

@@ -6,8 +6,10 @@
 namespace servolife {
 
 struct RosinRammler {
-  double mean_diameter;  // dbar: size at which Y = e^-1 [m] (paper: 44 µm)
-  double spread;         // n [-] (paper: 1.52)
+  // dbar: the characteristic size, at which Y = e^-1 (not a mean; the config key is
+  // erosion.particles.mean_diameter_um) [m] (paper: 44 µm)
+  double characteristic_diameter;
+  double spread;  // n [-] (paper: 1.52)
 };
 
 // Eq. 27: mass fraction of particles larger than d.

@@ -126,8 +126,8 @@ void stratified_mass_log_quantiles(const RosinRammler& rr,
                                    const StratifiedReducedLogQuantile& table,
                                    std::span<const double> jitter, std::span<double> log_d) {
   assert(jitter.size() == log_d.size() && jitter.size() == table.strata());
-  assert(rr.mean_diameter > 0.0 && rr.spread > 0.0);
-  const double log_mean = std::log(rr.mean_diameter);
+  assert(rr.characteristic_diameter > 0.0 && rr.spread > 0.0);
+  const double log_mean = std::log(rr.characteristic_diameter);
   const double inv_spread = 1.0 / rr.spread;
   const auto n = static_cast<std::uint32_t>(jitter.size());
   for (std::uint32_t k = 0; k < n; ++k) log_d[k] = log_mean + table(k, jitter[k]) * inv_spread;

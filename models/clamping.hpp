@@ -2,27 +2,16 @@
 // Clamping of the spool by trapped particles (paper Sec. 5.2, Eqs. 33-48; spec section 7).
 // Pure functions of ClampingParams; no RNG, no globals, no config. SI throughout.
 //
-// Angle convention. θ is the circumferential angle from the narrowest gap: h_θ = h - e1·cos θ
-// (h - e1 at θ = 0, h + e1 at θ = π). By symmetry θ in (0, π) covers half the circumference.
-// Eq. 43 integrates over θ in radians with no 1/π: Fd [N·rad] is the angular integral of the
-// force times the trapping probability. Eq. 47 as printed, F = Σ 2·Fd·Nn·Qt·ΔF, is used
-// unchanged and k (Eq. 48) is calibrated against it. A particle entering the clearance at an
-// angle uniform on (0, 2π) exerts on average Fd/π, so F = 2π × (expected sum of the particles'
-// normal forces); a trapped particle's share of Ff1 = k·F is therefore 2π·k·F(θ) (see
-// ClampingPhaseModel), and the compound-Poisson mean equals k·F exactly.
-//
-// Reading of the paper's numbers (Sec. 5.2.2). Fig. 21 (class 7) gives the per-diameter TERMS
-// of Eq. 47 with Δd = 1 µm on integer diameters: 7.66 N at 3 µm, 2.05 N at 5 µm, 0 outside the
-// 2.4-5.4 µm window. Fig. 22's concentrations (2307 ... 2362494 per 100 mL) are 1.476 × N(>1 µm)
-// of classes 1, 3, ..., 11, so Fig. 22 is term(3 µm) against the class; Fig. 23 and Table 3
-// (7.29 / 14.57 / 29.17 N) are class totals. Fig. 21 + Table 3 imply term(4) = 4.86 N, i.e.
-// Fd(4)/Fd(3) = 0.89. With the spec geometry (h = 3, e1 = 0.6 µm, K = 1.5) the force shape
-// depends on the materials only through s, and Fd(4)/Fd(3) > 1.5 for every 0 < s < 1 (a 4 µm
-// particle is trapped over a wider arc, θ in (0.98, π) against (0, π/2) for 3 µm): the four
-// targets cannot all hold. The baseline keeps Table 3 (it feeds the life model) and Fig. 21's
-// shape term(5)/term(3) (calibrating σ), and its Fig. 21 terms come out at 0.66 of the paper's.
+// Angle convention: θ from the narrowest gap, h_θ = h - e1·cos θ, θ in (0, π) by symmetry.
+// Eq. 43's Fd [N·rad] integrates over θ with no 1/π and Eq. 47 is used as printed (k, Eq. 48,
+// is calibrated against it), so a trapped particle's share of Ff1 = k·F is 2π·k·F(θ) and the
+// compound-Poisson mean equals k·F exactly (docs/methods.md "Clamping of the spool"). Why the
+// paper's Figs. 21-23 and Table 3 cannot all be matched, and what the baseline keeps:
+// docs/methods.md "Reconciling the clamping figures".
 #include <array>
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "distributions/modified_lognormal.hpp"
@@ -71,7 +60,7 @@ double actual_interception_probability(const ClampingParams& p, double d, double
 double per_particle_force(const ClampingParams& p, double d);
 
 // {∫P, ∫F·P, ∫F²·P, ∫F³·P} dθ over (θ1, θ3) [N^k·rad] by a fixed 10-point Gauss-Legendre rule
-// on each zone (about 1 µs): the angular moments of one sampled particle diameter, whose
+// on each zone: the angular moments of one sampled particle diameter, whose
 // first two agree with trapping_integral and per_particle_force to ~1e-6.
 std::array<double, 4> angular_moments(const ClampingParams& p, double d);
 
@@ -109,6 +98,34 @@ class GridMomentRuns {
   double count_ = 0.0;
   std::array<double, 4> sum_{};
 };
+
+// Eqs. 40-43 summed over n clamping particles stratified in the modified lognormal: particle k
+// at d = quantile(dist, (k + jitter(k))/n), jitter(k) in (0, 1) called once per k, in order. On
+// the counting grid (Eq. 47) a particle counts in its bin unless the bin's diameter is >= d_max
+// (GridMomentRuns, bin_moments(bin) the bin's angular moments); in the continuous sum a
+// particle below d_max adds its angular_moments (larger ones never enter the clearance). The
+// sum, not yet divided by n·π.
+template <class Jitter, class BinMoments>
+std::array<double, 4> stratified_moment_sum(const ClampingParams& p, const ModifiedLognormal& dist,
+                                            std::uint32_t n, Jitter&& jitter,
+                                            BinMoments&& bin_moments) {
+  const bool grid = p.diameter_sum == DiameterSum::grid;
+  const double d_max = sensitive_diameter_max(p);
+  GridMomentRuns runs;
+  std::array<double, 4> s{};
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const double d = quantile(dist, (k + jitter(k)) / n);
+    if (grid) {
+      const auto bin = static_cast<std::size_t>(std::floor((d - dist.d_ref) / p.diameter_step));
+      if (dist.d_ref + static_cast<double>(bin) * p.diameter_step >= d_max) continue;
+      runs.add(bin, 1.0, bin_moments);
+    } else if (d < d_max) {
+      const std::array<double, 4> m = angular_moments(p, d);
+      for (int i = 0; i < 4; ++i) s[i] += m[i];
+    }
+  }
+  return grid ? runs.finish(bin_moments) : s;
+}
 // ∫θ1..θ3 P dθ [rad] (closed form of Eq. 41's integral): the trapping probability of an entering
 // particle of diameter d is this over π.
 double trapping_integral(const ClampingParams& p, double d);

@@ -38,9 +38,9 @@ ClassLevel evaluate_class_level(const DegradationModel& m, int class_code) {
   c.life = c.sticks ? 0.0 : c.erosion_life;
   // Nothing wears (no erosion at this offset or particle size) or no gain loss can fail the
   // valve: an infinite life with no limiting mode.
-  c.limiting_mode = c.sticks || c.critical_erosion_length <= 0.0 ? LimitingMode::clamping
-                    : std::isinf(c.life)                         ? LimitingMode::none
-                                                                 : LimitingMode::erosion;
+  c.limiting_mode = c.sticks || c.critical_erosion_length <= 0.0 ? FailureMode::clamping
+                    : std::isinf(c.life)                         ? FailureMode::none
+                                                                 : FailureMode::erosion;
   return c;
 }
 

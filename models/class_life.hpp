@@ -43,7 +43,7 @@ struct ClassLevel {
   double erosion_life;             // Eq. 50 at this class alone [flights]
   bool sticks;                     // Ff1 > Fmax (Eq. 54)
   double life;                     // 0 if it sticks, else the erosion life [flights]
-  LimitingMode limiting_mode;
+  FailureMode limiting_mode;
 };
 
 ClassLevel evaluate_class_level(const DegradationModel& m, int class_code);

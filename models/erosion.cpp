@@ -248,7 +248,7 @@ double erosion_rate_quadrature(const ErosionKernel& k, const RosinRammler& rr, d
   // Mass-weighted mean of w over Rosin-Rammler (Eq. 27): int_{d_c}^{d_hi} w(d) f_m(d) dd.
   // Split where the drag law switches (Re = 1000: a kink in w); d_hi = dbar 40^(1/n) drops
   // a mass fraction Y = e^-40 (Eq. 27).
-  const double d_hi = rr.mean_diameter * std::pow(40.0, 1.0 / rr.spread);
+  const double d_hi = rr.characteristic_diameter * std::pow(40.0, 1.0 / rr.spread);
   if (!(d_hi > k.cutoff_diameter)) return 0.0;
   const double d_newton = kNewtonReynolds * k.oil_viscosity / (k.oil_density * k.local_velocity);
   auto f = [&](double d) { return erosion_weight_direct(k, d) * mass_density(rr, d); };

@@ -1,35 +1,13 @@
 #pragma once
 // Reduced-order erosion of the pilot-stage boss (paper Sec. 5.1, spec section 6).
-//
-// The paper computes erosion rates with FLUENT (k-epsilon flow + discrete particles + the
-// Edwards/Fluent erosion law, Eq. 29). This model replaces the CFD by a per-particle impact
-// model that is cheap enough to be evaluated in every Monte-Carlo sample:
-//  - Jet: plane jet from the 0.15 mm nozzle, speed v = Cvel*sqrt(2(pi - pout)/rho) (Bernoulli
-//    with a velocity coefficient), width Cc*w at the vena contracta, lateral velocity profile
-//    of two Goertler mixing layers growing over the nozzle-to-boss standoff.
-//  - Impingement: the jet stagnates on the impingement plane (boss top + the receivers, which
-//    recover pressure). Near the wall the flow is the plane stagnation flow u = (u0 x/L,
-//    -u0 y/L) with L = the jet half-width; a particle with linear (Schiller-Naumann) drag
-//    obeys St*Y'' + Y' + Y = 0 normal to the wall and St*X'' + X' - X = 0 along it
-//    (St = tau_p u0 / L, lengths in L, time in L/u0). Both have closed-form solutions:
-//    particles with St <= 1/4 never reach the wall; heavier ones hit it at
-//    v_n = u0*exp(-t*/(2 St)) after spreading laterally by a factor Gamma (so the flux per unit
-//    wall area is diluted by 1/Gamma) and with a tangential speed that sets the impact angle.
-//  - Rebounds: Grant-Tabakoff restitution (Eq. 26); a rebounding particle is pushed back by
-//    the stagnation flow and hits again (closed form), until the impacts are negligible.
-//  - Erosion: Eq. 29 per unit wall area, f(alpha) interpolated linearly in Table 1.
-//  - Peak: the erosion rate reported is the PEAK local rate on the boss (Figs. 13-14), taken
-//    at the boss point nearest the jet axis: the jet axis itself while it lies on the boss
-//    (offset <= half the boss width: the Fig. 14 plateau), the boss edge beyond.
-//
-// Calibrated: only C (Eq. 29), so that GJB420B class 7 at zero offset gives 4.6e-9
-// kg/(m^2 s) (Fig. 13). Predicted: the plateau and fall-off with offset (Fig. 14), the rise
-// with particle size (Fig. 15), linearity in concentration (Fig. 16), the doubling per class
-// (Fig. 17, as exact as GJB420B's rounded counts).
-//
-// Cost: everything that depends only on the parameters and the offset is precomputed by
-// make_erosion_kernel(), including the per-unit-mass erosion w(d) of a particle on a fine
-// diameter grid; the per-particle work of erosion_rate() is one table interpolation.
+// The paper's FLUENT computation (k-epsilon flow, discrete particles, Eq. 29) is replaced by a
+// per-particle impact model cheap enough for every Monte-Carlo sample: a plane jet with two
+// mixing layers, particles with linear drag in the plane stagnation flow (closed-form impact
+// speed, angle and lateral dilution), Grant-Tabakoff rebounds (Eq. 26), Eq. 29 per unit wall
+// area, the PEAK local rate on the boss (Figs. 13-14). Only C is calibrated (class 7 at zero
+// offset: 4.6e-9 kg/(m^2 s), Fig. 13). make_erosion_kernel() precomputes everything that
+// depends only on the parameters and the offset, including w(d) on a fine diameter grid.
+// docs/methods.md "Erosion of the pilot stage (Eqs. 26-29)" gives the equations.
 #include <cstddef>
 #include <span>
 #include <vector>

@@ -102,7 +102,7 @@ double critical_friction_static(const ValveParams& v, const Demand& demand,
 // so the spring carries Kh*x0 = 1 N besides Ff2 = 1 N). That gives 4.481/4.746/5.276e10 Pa/m
 // at 7.29/14.57/29.17 N, +0.7/+0.8/+0.5 % from Table 3; the table itself is fitted best by
 // Ff1 + 1.15 N, i.e. the paper counted one of Ff2 and Kh*x0, not both.
-// Static path: critical_pressure_gain_static at clamping friction Ff1 (~5 ns).
+// Static path: critical_pressure_gain_static at clamping friction Ff1.
 double kp_crit_static(const ValveParams& v, const Demand& demand, const FailureCriteria& criteria,
                       double Ff1);
 // Nonlinear path: the steady-state-error criterion (the one that binds, Table 3) on the

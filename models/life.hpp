@@ -6,13 +6,10 @@
 #include <cstdint>
 #include <limits>
 
+#include "models/failure_mode.hpp"
 #include "models/trajectory.hpp"
 
 namespace servolife {
-
-enum class LimitingMode : std::uint8_t { erosion = 0, clamping = 1, none = 2 };
-
-const char* to_string(LimitingMode m);
 
 // What one maintenance interval at one contamination class does to the valve.
 struct IntervalConditions {
@@ -25,7 +22,7 @@ struct IntervalConditions {
 
 struct ServiceLife {
   double flights;         // flights completed before failure (or the horizon if censored)
-  LimitingMode mode;      // what ended it (none when censored)
+  FailureMode mode;       // what ended it (none when censored)
   bool censored;          // true if no failure within the horizon
   int failure_class;      // class in force at failure (or at the horizon)
   double erosion_length;  // accumulated wear at the end [m]
@@ -64,15 +61,15 @@ ServiceLife walk_service_life(double flights_per_interval, double horizon, Inter
       // A class whose friction alone violates Eq. 49 (Le,crit = 0: the valve fails even
       // unworn) is a clamping failure, as is sticking; otherwise the wear ended the life.
       const bool friction_alone = c.critical_length <= 0.0 && to_erosion <= to_sticking;
-      const LimitingMode mode = to_sticking < to_erosion || friction_alone ? LimitingMode::clamping
-                                                                           : LimitingMode::erosion;
+      const FailureMode mode =
+          to_sticking < to_erosion || friction_alone ? FailureMode::clamping : FailureMode::erosion;
       wear += c.erosion_per_flight * first;
       return {flown + first, mode, false, current_class, wear};
     }
     wear += c.erosion_per_flight * length;
     flown += length;
   }
-  return {horizon, LimitingMode::none, true, current_class, wear};
+  return {horizon, FailureMode::none, true, current_class, wear};
 }
 
 // walk_service_life along the trajectory t: interval j's class by trajectory_class (Markov

@@ -13,7 +13,7 @@
 #include "engine/stats/accumulator.hpp"
 #include "engine/stats/quantile_sketch.hpp"
 #include "engine/mc/random_streams.hpp"
-#include "engine/stats/run_statistics.hpp"
+#include "engine/stats/life_statistics.hpp"
 
 using namespace servolife;
 

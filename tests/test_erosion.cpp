@@ -339,7 +339,7 @@ TEST_CASE("baseline [erosion] and [pilot_gain] load in SI", "[erosion][config]")
   const Config c = load_config(kBaseline);
   CHECK(c.erosion.boss_width == Approx(0.14e-3));
   CHECK(c.erosion.nozzle_width == Approx(0.15e-3));
-  CHECK(c.erosion.size.mean_diameter == Approx(44e-6));
+  CHECK(c.erosion.size.characteristic_diameter == Approx(44e-6));
   CHECK(c.erosion.size.spread == Approx(1.52));
   CHECK(c.erosion.inlet_pressure == Approx(21e6));
   CHECK(c.erosion.count_reference_size == Approx(5e-6));

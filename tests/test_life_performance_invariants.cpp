@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/serial_reference.hpp"
 #include "distributions/cleanliness.hpp"
 #include "distributions/rosin_rammler_strata.hpp"
 #include "engine/config/config.hpp"
@@ -122,27 +123,16 @@ DirectSample direct_sample(const Config& c, const PreparedRun& run, std::uint64_
     const std::uint32_t n = settings.clamping_particles;
     const bool grid = p.diameter_sum == DiameterSum::grid;
     SampleRng rng = make_rng(seed, index, Stream::clamping_particles);
-    // Grid: Eq. 47's count per bin times the bin's moments, in runs of consecutive particles
-    // (GridMomentRuns, the engine's and the serial reference's order of summation).
-    GridMomentRuns runs;
     const auto bin_moments = [&](std::size_t bin) {
       return angular_moments(p, dist.d_ref + static_cast<double>(bin) * p.diameter_step);
     };
-    for (std::uint32_t k = 0; k < n; ++k) {
-      // Grid: stratum k's own substream; continuous: one stream (random_streams.hpp).
-      const double jitter = grid ? clamping_stratum_jitter(seed, index, k) : uniform_open(rng);
-      const double d = quantile(dist, (k + jitter) / n);
-      if (grid) {
-        const auto bin = static_cast<std::size_t>(std::floor((d - dist.d_ref) / p.diameter_step));
-        if (dist.d_ref + static_cast<double>(bin) * p.diameter_step >= sensitive_diameter_max(p))
-          continue;
-        runs.add(bin, 1.0, bin_moments);
-      } else if (d < sensitive_diameter_max(p)) {
-        const std::array<double, 4> a = angular_moments(p, d);
-        for (int i = 0; i < 4; ++i) out.moments[i] += a[i];
-      }
-    }
-    if (grid) out.moments = runs.finish(bin_moments);
+    // Grid: stratum k's own substream; continuous: one stream (random_streams.hpp).
+    out.moments = stratified_moment_sum(
+        p, dist, n,
+        [&](std::uint32_t k) {
+          return grid ? clamping_stratum_jitter(seed, index, k) : uniform_open(rng);
+        },
+        bin_moments);
     for (double& v : out.moments) v /= n * std::numbers::pi;
   }
   const double kp_a = kp_crit_static(m.valve, m.demand, m.criteria, 0.0);
@@ -169,19 +159,9 @@ DirectSample direct_sample(const Config& c, const PreparedRun& run, std::uint64_
     s.evaluated = true;
     return states.emplace(code, s).first->second;
   };
-  const TrajectoryParams& t = sm.trajectory;
-  SampleRng sticking = make_rng(seed, index, Stream::trapped_counts);
-  SampleRng moves = make_rng(seed, index, Stream::trajectory);
-  const ServiceLife life = walk_trajectory(
-      t, [&] { return uniform_open(moves); },
-      [&](int current) {
-        const SampleClassState& s = state(current);
-        const double first = first_sticking_flight(s.sticking_probability, uniform_open(sticking));
-        return IntervalConditions{current, s.erosion_per_flight, s.critical_erosion_length, first};
-      });
+  const ServiceLife life = serial::walk_sample(sm.trajectory, seed, index, state);
   out.classes.assign(states.begin(), states.end());
-  out.result = {life.flights, static_cast<FailureMode>(life.mode), life.censored,
-                life.failure_class};
+  out.result = {life.flights, life.mode, life.censored, life.failure_class};
   return out;
 }
 

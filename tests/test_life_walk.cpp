@@ -6,8 +6,10 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
+#include "models/failure_mode.hpp"
 #include "models/life.hpp"
 #include "models/sticking.hpp"
 #include "models/trajectory.hpp"
@@ -35,7 +37,7 @@ TEST_CASE("constant class walk equals the single-class life", "[life]") {
   const auto life = walk_service_life(1000.0, 1e6, [&](std::uint64_t) {
     return IntervalConditions{7, epf, 0.0515e-3, kInf};
   });
-  CHECK(life.mode == LimitingMode::erosion);
+  CHECK(life.mode == FailureMode::erosion);
   CHECK_FALSE(life.censored);
   CHECK(life.flights == Approx(0.0515e-3 / epf).epsilon(1e-12));
   CHECK(life.erosion_length == Approx(0.0515e-3).epsilon(1e-12));
@@ -46,7 +48,7 @@ TEST_CASE("horizon censors a long life", "[life]") {
     return IntervalConditions{3, 1e-12, 1e-3, kInf};
   });
   CHECK(life.censored);
-  CHECK(life.mode == LimitingMode::none);
+  CHECK(life.mode == FailureMode::none);
   CHECK(life.flights == 5000.0);
   CHECK(life.erosion_length == Approx(5e-9));
 }
@@ -56,7 +58,7 @@ TEST_CASE("sticking in an interval ends the life at that flight", "[life]") {
   const auto life = walk_service_life(1000.0, 1e6, [&](std::uint64_t j) {
     return IntervalConditions{static_cast<int>(j), 1e-12, 1e-3, j == 0 ? kInf : 1.0};
   });
-  CHECK(life.mode == LimitingMode::clamping);
+  CHECK(life.mode == FailureMode::clamping);
   CHECK(life.flights == 1000.0);
   CHECK(life.failure_class == 1);
 }
@@ -67,7 +69,7 @@ TEST_CASE("a dirtier class can fail a worn valve at the class change", "[life]")
     return IntervalConditions{static_cast<int>(j), 1e-8, j == 0 ? 1e-4 : 5e-6, kInf};
   });
   CHECK(life.flights == 1000.0);
-  CHECK(life.mode == LimitingMode::erosion);
+  CHECK(life.mode == FailureMode::erosion);
   CHECK(life.failure_class == 1);
 }
 
@@ -121,7 +123,7 @@ TEST_CASE("a class whose friction alone fails the valve is a clamping failure", 
     return IntervalConditions{static_cast<int>(j), 1e-9, j == 0 ? 1e-3 : 0.0, kInf};
   });
   CHECK(life.flights == 1000.0);
-  CHECK(life.mode == LimitingMode::clamping);
+  CHECK(life.mode == FailureMode::clamping);
 }
 
 TEST_CASE("the first sticking flight is geometric in p", "[life][sticking]") {
@@ -216,7 +218,7 @@ TEST_CASE("the trajectory step draws a uniform only for a Markov move", "[trajec
   });
   CHECK(seen == std::vector<int>{6, 7, 8, 9});
   CHECK(life.flights == 3 * 1000.0 + 9.0);
-  CHECK(life.mode == LimitingMode::clamping);
+  CHECK(life.mode == FailureMode::clamping);
   CHECK(draws == 1);
 }
 
@@ -235,4 +237,15 @@ TEST_CASE("the translated-gamma tail bound is above the tail", "[sticking]") {
   CHECK(compound_poisson_tail(3.0, 0.0, 0.0, 2.0) == 1.0);  // no variance: a step at the mean
   CHECK(compound_poisson_tail(3.0, 0.0, 0.0, 4.0) == 0.0);
   CHECK(compound_poisson_tail(3.0, 1.0, 0.0, 3.0) == Approx(0.5));  // normal: half above mean
+}
+
+TEST_CASE("the failure mode's bytes and names", "[life]") {
+  // Written to checkpoints and MPI messages as these bytes, and to samples.csv, summary.json
+  // and the replay JSON by these names: none may change.
+  CHECK(static_cast<int>(FailureMode::erosion) == 0);
+  CHECK(static_cast<int>(FailureMode::clamping) == 1);
+  CHECK(static_cast<int>(FailureMode::none) == 2);
+  CHECK(std::string(to_string(FailureMode::erosion)) == "erosion");
+  CHECK(std::string(to_string(FailureMode::clamping)) == "clamping");
+  CHECK(std::string(to_string(FailureMode::none)) == "none");
 }

@@ -143,3 +143,15 @@ TEST_CASE("adding an uncertain parameter does not shift other draws", "[random][
   SampleRng after = make_rng(77, 12, Stream::erosion_particles);
   CHECK(before() == after());
 }
+
+TEST_CASE("stream numbers are part of the reproducibility contract", "[random]") {
+  // The values every run's draws are keyed by (renaming a stream must keep its number).
+  CHECK(static_cast<std::uint32_t>(Stream::parameters) == 1);
+  CHECK(static_cast<std::uint32_t>(Stream::erosion_particles) == 2);
+  CHECK(static_cast<std::uint32_t>(Stream::clamping_particles) == 3);
+  CHECK(static_cast<std::uint32_t>(Stream::trajectory) == 4);
+  CHECK(static_cast<std::uint32_t>(Stream::first_sticking_flight) == 5);
+  CHECK(static_cast<std::uint32_t>(Stream::sobol_bootstrap) == 6);
+  CHECK(static_cast<std::uint32_t>(Stream::analytic_noise) == 7);
+  CHECK(to_string(Stream::first_sticking_flight) == "first_sticking_flight");
+}

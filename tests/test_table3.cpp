@@ -38,7 +38,7 @@ TEST_CASE("Table 3 per class: force, kp_crit, Le,crit within 2 %, life within 1 
     CHECK(l.critical_pressure_gain == Approx(row.critical_pressure_gain).epsilon(0.02));
     CHECK(l.critical_erosion_length == Approx(row.critical_length).epsilon(0.02));
     CHECK(l.life == Approx(row.life).epsilon(0.01));
-    CHECK(l.limiting_mode == LimitingMode::erosion);
+    CHECK(l.limiting_mode == FailureMode::erosion);
     CHECK_FALSE(l.sticks);
   }
 }
@@ -52,7 +52,7 @@ TEST_CASE("Table 3 service life along the documented trajectory", "[table3]") {
   const Config c = load_config(kConfig);
   const ServiceLife s = deterministic_service_life(degradation_model(c), c.life.trajectory);
   CHECK_FALSE(s.censored);
-  CHECK(s.mode == LimitingMode::erosion);
+  CHECK(s.mode == FailureMode::erosion);
   CHECK(s.failure_class == 8);
   CHECK(s.flights == Approx(8839).epsilon(0.005));  // the hand value of this reading
   CHECK(s.flights == Approx(8857).epsilon(0.001));  // servolife's value (regression)

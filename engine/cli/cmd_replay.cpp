@@ -13,6 +13,7 @@
 #include "engine/util/json.hpp"
 #include "engine/util/output.hpp"
 #include "engine/run/run_setup.hpp"
+#include "models/failure_mode.hpp"
 
 namespace servolife {
 
@@ -50,11 +51,8 @@ nlohmann::json trace_json(const SampleTrace& t) {
         {{"class", class_name(code)},
          {"first_sticking_flight", std::isfinite(first) ? nlohmann::json(first) : nullptr}});
   }
-  const char* mode = t.result.mode == FailureMode::erosion    ? "erosion"
-                     : t.result.mode == FailureMode::clamping ? "clamping"
-                                                              : "none";
   j["result"] = {{"life_flights", t.result.life},
-                 {"mode", mode},
+                 {"mode", to_string(t.result.mode)},
                  {"censored", t.result.censored},
                  {"failure_class", class_name(t.result.failure_class)}};
   return j;

@@ -65,7 +65,7 @@ void read_geometry(const TableReader& g, const TableReader& boss_view, ErosionPa
 
 void read_particles(const TableReader& t, ErosionParams& p) {
   const auto pos = Range::positive();
-  p.size.mean_diameter = t.number("mean_diameter_um", "µm", pos) * kUm;
+  p.size.characteristic_diameter = t.number("mean_diameter_um", "µm", pos) * kUm;
   p.size.spread = t.number("spread", "-", Range::open(0.0, 20.0));
   // A solid's density (silica 2650, steel 7800): 1-1e5 kg/m³ keeps the impaction terms finite.
   p.particle_density = t.number("density", "kg/m³", Range::closed(1.0, 1e5));

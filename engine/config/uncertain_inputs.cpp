@@ -78,7 +78,9 @@ std::vector<InputDefinition> make_definitions() {
       {"erosion.C", "(kg/kg)/(m/s)^b", Range::positive(), G::erosion_scale,
        [](SampleModel& m, double v) { m.degradation.erosion.C = v; }},
       {"erosion.particles.mean_diameter_um", "µm", Range::positive(), G::erosion_size,
-       [](SampleModel& m, double v) { m.degradation.erosion.size.mean_diameter = v * kUm; }},
+       [](SampleModel& m, double v) {
+         m.degradation.erosion.size.characteristic_diameter = v * kUm;
+       }},
       {"erosion.particles.spread", "-", Range::open(0.0, 20.0), G::erosion_size,
        [](SampleModel& m, double v) { m.degradation.erosion.size.spread = v; }},
       {"erosion.deflector_offset_mm", "mm", Range::closed(-1.0, 1.0), G::erosion_kernel,

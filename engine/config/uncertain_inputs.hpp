@@ -38,7 +38,7 @@ enum class InputGroup : std::uint8_t {
   clamping,        // clamping geometry/materials/flow: the clamping model
   erosion_scale,   // erosion coefficient C: scales the rate
   erosion_size,    // Rosin-Rammler size distribution: particle draws and mass flow
-  erosion_kernel,  // jet/geometry/erosion law: the erosion kernel (expensive, ~0.1 ms)
+  erosion_kernel,  // jet/geometry/erosion law: the erosion kernel (expensive to build)
   gain,            // pilot gain model: Le,crit(kp_crit)
   life,            // Fmax, wear density, trajectory
 };

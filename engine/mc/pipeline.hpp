@@ -23,7 +23,7 @@
 
 #include "engine/stats/accumulator.hpp"
 #include "engine/util/progress.hpp"
-#include "engine/stats/run_statistics.hpp"
+#include "engine/stats/life_statistics.hpp"
 #include "engine/mc/sampling_plan.hpp"
 #include "engine/mc/stopping.hpp"
 

@@ -33,8 +33,8 @@ std::string_view to_string(Stream s) {
       return "clamping_particles";
     case Stream::trajectory:
       return "trajectory";
-    case Stream::trapped_counts:
-      return "trapped_counts";
+    case Stream::first_sticking_flight:
+      return "first_sticking_flight";
     case Stream::sobol_bootstrap:
       return "sobol_bootstrap";
     case Stream::analytic_noise:

@@ -1,21 +1,10 @@
 #pragma once
 // Counter-based random streams: every random number of a run is a pure function of
-// (seed, sample index, stream[, substream]) -- OpenMC's init_seed / pbrt's StartPixelSample
-// idea. A sample's draws therefore do not depend on the thread that evaluated it, on the batch
-// schedule, or on what other streams consumed: adding an uncertain parameter (parameters
-// stream) never shifts the particle draws (erosion/clamping streams).
-//
-// Engine: boost::random::taus88 (L'Ecuyer 1996 combined Tausworthe, 3 x 32-bit words, 88 bits
-// of state, period ~2^88, 32-bit outputs). Chosen because a fresh engine is made per
-// (sample, stream), so seeding dominates for short streams. Measured (bench/bench_engine.cpp,
-// Release, 2-core dev VM; seed from the hash + first draw): make_rng (taus88 from 3 hashed
-// words, 6 splitmix64 mixes) + one 52-bit uniform 17 ns; ecuyer1988 from 2 words 20 ns but
-// 4.5 ns per draw against taus88's 1.8; ranlux24_base / ranlux48_base from 24 words 85-90 ns;
-// mt19937_64 from one integer 760 ns (312-word init and the first regeneration);
-// lagged_fibonacci607 6.6 us. (mixmax is not in Boost 1.74.) taus88's state is set directly
-// from the hash, not through seed(uint32), so distinct keys give distinct streams with
-// probability 1 - O(n^2 2^-88). Known weakness: like MT it is GF(2)-linear and fails
-// TestU01's linear-complexity / matrix-rank tests, which do not matter for this use.
+// (seed, sample index, stream[, substream]), so a sample's draws do not depend on the thread,
+// the batch schedule or what other streams consumed. Engine: boost::random::taus88, its state
+// set directly from the hashed key (cheap to seed: one engine per sample and stream).
+// docs/methods.md "Random streams" gives the key and the choice; docs/performance.md
+// "Random-number costs" the seeding costs measured.
 #include <cstdint>
 #include <string_view>
 
@@ -25,14 +14,14 @@ namespace servolife {
 
 // Named streams. Values are part of the reproducibility contract: never renumber.
 enum class Stream : std::uint32_t {
-  parameters = 1,          // consumed by the sampling plan (MC draws, LHS jitter); evaluators
-                           // get parameter values from the plan's u, not from this stream
-  erosion_particles = 2,   // sampled erosion particle sizes (Rosin-Rammler)
-  clamping_particles = 3,  // sampled clamping particle sizes / angles (modified lognormal)
-  trajectory = 4,          // contamination-class trajectory (Markov chain, intervals)
-  trapped_counts = 5,      // Poisson numbers of trapped particles per static phase
-  sobol_bootstrap = 6,     // Sobol-index bootstrap: index = replicate, resampled base rows
-  analytic_noise = 7,      // the intrinsic noise Z of an analytic test model (engine/studies/sobol.hpp)
+  parameters = 1,             // consumed by the sampling plan (MC draws, LHS jitter); evaluators
+                              // get parameter values from the plan's u, not from this stream
+  erosion_particles = 2,      // sampled erosion particle sizes (Rosin-Rammler)
+  clamping_particles = 3,     // sampled clamping particle sizes / angles (modified lognormal)
+  trajectory = 4,             // contamination-class trajectory (Markov chain, intervals)
+  first_sticking_flight = 5,  // the first sticking flight of each interval (geometric)
+  sobol_bootstrap = 6,        // Sobol-index bootstrap: index = replicate, resampled base rows
+  analytic_noise = 7,  // the intrinsic noise Z of an analytic test model (engine/studies/sobol.hpp)
   // Plan internals: index = LHS block (sub = dimension) / Sobol dimension.
   lhs_permutation = 64,
   sobol_shift = 65,
@@ -55,8 +44,8 @@ constexpr std::uint64_t splitmix64_mix(std::uint64_t z) {
 std::uint64_t stream_key(std::uint64_t seed, std::uint64_t index, Stream s,
                          std::uint32_t substream = 0);
 
-// The engine of one (seed, sample index, stream[, substream]). Cheap (~15 ns): make one per
-// sample and stream, never share between samples.
+// The engine of one (seed, sample index, stream[, substream]). Cheap: make one per sample
+// and stream, never share between samples.
 SampleRng make_rng(std::uint64_t seed, std::uint64_t sample_index, Stream s,
                    std::uint32_t substream = 0);
 

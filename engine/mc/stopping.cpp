@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "engine/stats/run_statistics.hpp"
+#include "engine/stats/life_statistics.hpp"
 
 namespace servolife {
 

@@ -37,9 +37,9 @@ struct StoppingRule {
   std::uint64_t min_samples = 4'096;  // targets are not checked before this many samples
   double target = 0.01;               // relative se of the mean / relative half-width of B10
   double confidence = 0.90;           // level of the B10 interval
-  // The B10 check costs ~20-60 us (Boost.Math binomial rank search), so after min_samples it
-  // runs at the batch boundaries where n has grown by this factor since the last check
-  // (overshoot <= 1 %); the mean check is O(1) and runs at every batch boundary.
+  // The B10 check is a Boost.Math binomial rank search, so after min_samples it runs at the
+  // batch boundaries where n has grown by this factor since the last check (an overshoot of
+  // at most this factor); the mean check is O(1) and runs at every batch boundary.
   double check_growth = 1.01;
 
   static StoppingRule fixed(std::uint64_t n);

@@ -20,22 +20,18 @@
 #include "engine/mc/random_streams.hpp"
 #include "models/clamping.hpp"
 #include "models/erosion.hpp"
+#include "models/failure_criteria.hpp"
 #include "models/filter_cake.hpp"
 #include "models/life.hpp"
-#include "models/trajectory.hpp"
-#include "models/failure_criteria.hpp"
 #include "models/pilot_gain.hpp"
 #include "models/sticking.hpp"
+#include "models/trajectory.hpp"
 
 namespace servolife {
 
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-static_assert(static_cast<int>(FailureMode::erosion) == static_cast<int>(LimitingMode::erosion));
-static_assert(static_cast<int>(FailureMode::clamping) == static_cast<int>(LimitingMode::clamping));
-static_assert(static_cast<int>(FailureMode::none) == static_cast<int>(LimitingMode::none));
 
 bool is_group(const UncertainInput& in, InputGroup g) {
   return in.definition->group == g;
@@ -135,8 +131,7 @@ std::shared_ptr<const LengthBounds> make_length_bounds(const PilotGainModel& g) 
 }
 
 // The grid of (p, dist), or false when the sum is continuous or has too many bins.
-bool make_clamping_grid(const ClampingParams& p, const ModifiedLognormal& dist,
-                        ClampingGrid& g) {
+bool make_clamping_grid(const ClampingParams& p, const ModifiedLognormal& dist, ClampingGrid& g) {
   if (p.diameter_sum != DiameterSum::grid) return false;
   const double d_max = sensitive_diameter_max(p);
   std::size_t bins = 0;
@@ -237,7 +232,7 @@ struct LifeEvaluator::Impl {
 };
 
 LifeEvaluator::Impl::Impl(SampleModel nominal, std::vector<UncertainInput> inputs,
-                         LifeEvaluatorSettings settings)
+                          LifeEvaluatorSettings settings)
     : nominal_(std::move(nominal)),
       inputs_(std::move(inputs)),
       settings_(settings),
@@ -294,7 +289,6 @@ LifeEvaluator::Impl::Impl(SampleModel nominal, std::vector<UncertainInput> input
   }
 }
 
-
 // w.model holds the nominal model, copied once per batch (evaluate, trace), with the previous
 // sample's inputs: every input's apply() assigns its field (and finish_inputs its derived
 // one), so applying all inputs gives the same model as a fresh copy of the nominal, without
@@ -310,7 +304,8 @@ void LifeEvaluator::Impl::apply_inputs(const double* u, Workspace& w, SampleTrac
 
 // Eq. 29 from sampled sizes: stratified mass quantiles u_k = (k + U_k)/N of Rosin-Rammler, in
 // ln d from the tabulated ln(-ln(1 - u_k)) (distributions/rosin_rammler_strata.hpp).
-double LifeEvaluator::Impl::sample_erosion(std::uint64_t seed, std::uint64_t index, Workspace& w) const {
+double LifeEvaluator::Impl::sample_erosion(std::uint64_t seed, std::uint64_t index,
+                                           Workspace& w) const {
   const ErosionParams& e = w.model.degradation.erosion;
   const std::uint32_t n = settings_.erosion_particles;
   SampleRng rng = make_rng(seed, index, Stream::erosion_particles);
@@ -334,7 +329,8 @@ double LifeEvaluator::Impl::sample_erosion(std::uint64_t seed, std::uint64_t ind
 // substream (clamping_stratum_jitter), so that a stratum lying inside one bin draws nothing;
 // in the continuous sum, where every stratum needs its quantile, the strata's jitters in
 // sequence from one stream.
-void LifeEvaluator::Impl::sample_clamping(std::uint64_t seed, std::uint64_t index, Workspace& w) const {
+void LifeEvaluator::Impl::sample_clamping(std::uint64_t seed, std::uint64_t index,
+                                          Workspace& w) const {
   const ClampingParams& p = w.model.degradation.clamping;
   const ModifiedLognormal& dist = w.model.degradation.clamping_particles;
   const std::uint32_t n = settings_.clamping_particles;
@@ -370,8 +366,8 @@ std::uint32_t last_stratum_below(std::uint32_t k, std::uint32_t n, double x) {
 // the sum, and a stratum inside one bin (by the guard) needs no uniform. (The stratum bounds
 // k·(1/n) are within 1e-16 of k/n, far inside the guard.)
 std::array<double, 4> LifeEvaluator::Impl::grid_moment_sum(const ClampingGrid& g, bool memoise,
-                                                     std::uint64_t seed, std::uint64_t index,
-                                                     Workspace& w) const {
+                                                           std::uint64_t seed, std::uint64_t index,
+                                                           Workspace& w) const {
   const ClampingParams& p = w.model.degradation.clamping;
   const ModifiedLognormal& dist = w.model.degradation.clamping_particles;
   const std::uint32_t n = settings_.clamping_particles;
@@ -417,13 +413,13 @@ std::array<double, 4> LifeEvaluator::Impl::grid_moment_sum(const ClampingGrid& g
 
 // Every stratum's quantile: the continuous sum, and a grid with more bins than ClampingGrid
 // holds (memoised in w.bins as far as it reaches).
-std::array<double, 4> LifeEvaluator::Impl::direct_moment_sum(std::uint64_t seed, std::uint64_t index,
-                                                       Workspace& w) const {
+std::array<double, 4> LifeEvaluator::Impl::direct_moment_sum(std::uint64_t seed,
+                                                             std::uint64_t index,
+                                                             Workspace& w) const {
   const ClampingParams& p = w.model.degradation.clamping;
   const ModifiedLognormal& dist = w.model.degradation.clamping_particles;
   const std::uint32_t n = settings_.clamping_particles;
   const bool grid = p.diameter_sum == DiameterSum::grid;
-  const double d_max = sensitive_diameter_max(p);
   SampleRng rng = make_rng(seed, index, Stream::clamping_particles);
   for (auto& b : w.bins) b.known = false;
   const auto bin_moments = [&](std::size_t bin) -> std::array<double, 4> {
@@ -432,28 +428,18 @@ std::array<double, 4> LifeEvaluator::Impl::direct_moment_sum(std::uint64_t seed,
     if (!w.bins[bin].known) w.bins[bin] = {true, angular_moments(p, d)};
     return w.bins[bin].moments;
   };
-  GridMomentRuns runs;
-  std::array<double, 4> s{};
-  for (std::uint32_t k = 0; k < n; ++k) {
-    const double jitter = grid ? clamping_stratum_jitter(seed, index, k) : uniform_open(rng);
-    const double d = quantile(dist, (k + jitter) / n);
-    if (grid) {
-      const auto bin = static_cast<std::size_t>(std::floor((d - dist.d_ref) / p.diameter_step));
-      if (dist.d_ref + static_cast<double>(bin) * p.diameter_step >= d_max) continue;
-      runs.add(bin, 1.0, bin_moments);
-    } else if (d < d_max) {  // larger particles never enter the clearance (Fd = 0)
-      const std::array<double, 4> m = angular_moments(p, d);
-      for (int i = 0; i < 4; ++i) s[i] += m[i];
-    }
-  }
-  return grid ? runs.finish(bin_moments) : s;
+  return stratified_moment_sum(
+      p, dist, n,
+      [&](std::uint32_t k) {
+        return grid ? clamping_stratum_jitter(seed, index, k) : uniform_open(rng);
+      },
+      bin_moments);
 }
 
 namespace {
 
 // p_stick of a class from its cumulants (translated gamma).
-void evaluate_sticking(Workspace::Tail& tail, SampleClassState& c,
-                       double max_friction) {
+void evaluate_sticking(Workspace::Tail& tail, SampleClassState& c, double max_friction) {
   c.sticking_probability =
       compound_poisson_tail(tail.mean, tail.variance, tail.third, max_friction);
   tail.log1m_p = std::log1p(-c.sticking_probability);
@@ -465,7 +451,7 @@ void evaluate_sticking(Workspace::Tail& tail, SampleClassState& c,
 // Per class: everything but p_stick is evaluated on the first visit; p_stick too when
 // `exact_tail` (trace), else only the Chernoff bound of it (first_sticking_flight).
 const SampleClassState& LifeEvaluator::Impl::class_state(int class_code, Workspace& w,
-                                                   bool exact_tail) const {
+                                                         bool exact_tail) const {
   const auto slot = static_cast<std::size_t>(class_code - kGjbMinCode);
   SampleClassState& c = w.classes[slot];
   if (c.evaluated) return c;
@@ -512,7 +498,7 @@ const SampleClassState& LifeEvaluator::Impl::class_state(int class_code, Workspa
 // cannot reach it (the walk then ends the interval exactly as with the true Le,crit >= bound:
 // to_erosion > M, no friction-alone failure), else the root of the gain curve (once).
 double LifeEvaluator::Impl::critical_length_for_interval(int class_code, Workspace& w,
-                                                   double wear_bound) const {
+                                                         double wear_bound) const {
   const auto slot = static_cast<std::size_t>(class_code - kGjbMinCode);
   Workspace::Length& len = w.lengths[slot];
   SampleClassState& c = w.classes[slot];
@@ -564,8 +550,8 @@ struct StageLaps {
 
 template <class Laps>
 SampleResult LifeEvaluator::Impl::evaluate_sample(std::uint64_t seed, std::uint64_t index,
-                                            const double* u, Workspace& w, SampleTrace* trace,
-                                            Laps& laps) const {
+                                                  const double* u, Workspace& w, SampleTrace* trace,
+                                                  Laps& laps) const {
   apply_inputs(u, w, trace);
   if (const std::string why = invalid_reason(w.model); !why.empty()) {
     throw SampleError(seed, index, "sampled inputs are invalid: " + why);
@@ -589,7 +575,7 @@ SampleResult LifeEvaluator::Impl::evaluate_sample(std::uint64_t seed, std::uint6
   laps.lap(SampleStage::critical_values);
 
   const TrajectoryParams& t = w.model.trajectory;
-  SampleRng sticking = make_rng(seed, index, Stream::trapped_counts);
+  SampleRng sticking = make_rng(seed, index, Stream::first_sticking_flight);
   SampleRng moves = make_rng(seed, index, Stream::trajectory);
   double wear_bound = 0.0;  // >= the walk's wear at the start of the interval
   const bool exact_tail = trace != nullptr;
@@ -611,8 +597,7 @@ SampleResult LifeEvaluator::Impl::evaluate_sample(std::uint64_t seed, std::uint6
   if (!std::isfinite(life.flights)) {
     throw SampleError(seed, index, "the life is not finite (no wear and no sticking)");
   }
-  SampleResult r{life.flights, static_cast<FailureMode>(life.mode), life.censored,
-                 life.failure_class};
+  SampleResult r{life.flights, life.mode, life.censored, life.failure_class};
   if (trace) {
     trace->erosion_rate_per_mass_flow = w.erosion_unit_rate;
     trace->clamping_moments = w.moments;
@@ -627,8 +612,8 @@ SampleResult LifeEvaluator::Impl::evaluate_sample(std::uint64_t seed, std::uint6
 
 template <class Laps>
 void LifeEvaluator::Impl::evaluate_batch(std::uint64_t seed, std::uint64_t first,
-                                   std::span<const double> u, std::span<SampleResult> out,
-                                   BatchScratch& scratch, Laps& laps) const {
+                                         std::span<const double> u, std::span<SampleResult> out,
+                                         BatchScratch& scratch, Laps& laps) const {
   Workspace& w = scratch.workspace<Workspace>();
   w.model = nominal_;
   const std::size_t d = inputs_.size();

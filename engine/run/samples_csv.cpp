@@ -10,6 +10,7 @@
 
 #include "distributions/parameter_distribution.hpp"
 #include "engine/util/input_error.hpp"
+#include "models/failure_mode.hpp"
 
 namespace servolife {
 
@@ -88,10 +89,7 @@ void SamplesCsv::add(std::uint64_t index, const SampleResult& r) {
       fmt::format_to(out, ",{}", quantile(run_.inputs[j].distribution, u_[j]));
     }
   }
-  const char* mode = r.mode == FailureMode::erosion    ? "erosion"
-                     : r.mode == FailureMode::clamping ? "clamping"
-                                                       : "none";
-  fmt::format_to(out, ",{},{},{},{}\n", r.life, mode, r.censored ? 1 : 0,
+  fmt::format_to(out, ",{},{},{},{}\n", r.life, to_string(r.mode), r.censored ? 1 : 0,
                  class_name(r.failure_class));
   if (buffer_.size() >= kBufferBytes) write_out();
 }

@@ -12,7 +12,7 @@
 #include "engine/stats/kaplan_meier.hpp"
 #include "engine/stats/life_fit.hpp"
 #include "engine/mc/pipeline.hpp"
-#include "engine/stats/run_statistics.hpp"
+#include "engine/stats/life_statistics.hpp"
 #include "engine/config/uncertain_inputs.hpp"
 
 namespace servolife {

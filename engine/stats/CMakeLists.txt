@@ -11,5 +11,5 @@ target_sources(servolife_engine PRIVATE
   life_fit_detail.hpp
   quantile_sketch.cpp
   quantile_sketch.hpp
-  run_statistics.cpp
-  run_statistics.hpp)
+  life_statistics.cpp
+  life_statistics.hpp)

@@ -21,13 +21,12 @@
 #include <vector>
 
 #include "engine/stats/quantile_sketch.hpp"
+#include "models/failure_mode.hpp"
 
 namespace servolife {
 
 class ByteWriter;
 class ByteReader;
-
-enum class FailureMode : std::uint8_t { erosion = 0, clamping = 1, none = 2 /* censored */ };
 
 struct SampleResult {
   double life;       // flights

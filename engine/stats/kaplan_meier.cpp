@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "engine/stats/run_statistics.hpp"
+#include "engine/stats/life_statistics.hpp"
 
 namespace servolife {
 

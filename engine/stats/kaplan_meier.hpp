@@ -14,7 +14,7 @@
 // Where R = 1 (before the first failure) the band is [1, 1]; where R = 0 (everyone failed)
 // it is [0, 0]; where the last at-risk unit fails (n = d) Greenwood is undefined and the band
 // is the point itself. Without censoring R(t) is the empirical survival function.
-// The order-statistic B-lives and Clopper-Pearson R(N) of engine/stats/run_statistics are the
+// The order-statistic B-lives and Clopper-Pearson R(N) of engine/stats/life_statistics are the
 // distribution-free companions (Type I censoring only); this module adds general censoring.
 #include <algorithm>
 #include <cmath>

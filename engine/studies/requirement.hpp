@@ -5,7 +5,7 @@
 //
 // "Met at confidence c": the lower confidence bound of B_p, the order statistic X_(l) whose
 // rank l is the lower rank of the two-sided distribution-free interval at level 2c - 1
-// (run_statistics.hpp: each tail <= (1 - c)), so P(X_(l) <= B_p) >= c, is >= the target.
+// (life_statistics.hpp: each tail <= (1 - c)), so P(X_(l) <= B_p) >= c, is >= the target.
 // No lower bound (too few samples) counts as 0.
 //
 // Search over [lo, hi], which must straddle the boundary (one end meets, the other fails):

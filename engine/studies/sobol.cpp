@@ -129,7 +129,7 @@ std::optional<double> transform_outputs(std::span<double> f, std::uint64_t base,
     return std::nullopt;
   }
   if (output != SobolOutput::b10_indicator) return std::nullopt;
-  // B10 of the A sample: the order statistic X_(k), k = ceil(N / 10) (run_statistics' rule).
+  // B10 of the A sample: the order statistic X_(k), k = ceil(N / 10) (life_statistics' rule).
   std::vector<double> a(f.begin(), f.begin() + static_cast<std::ptrdiff_t>(base));
   const auto k = static_cast<std::size_t>(std::ceil(0.10 * static_cast<double>(base)));
   const std::size_t rank = std::max<std::size_t>(k, 1) - 1;

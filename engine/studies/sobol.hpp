@@ -1,44 +1,12 @@
 #pragma once
 // Global sensitivity: Sobol first-order and total-effect indices of one output of a
 // BatchEvaluator, by the Saltelli A/B/AB_i design (Saltelli et al. 2010, Comput. Phys. Commun.
-// 181:259-270).
-//
-// Design. N base rows j; a (2d)-dimensional plan (digitally shifted Sobol, or plain Monte
-// Carlo) gives row j's point (a_j, b_j) (each in (0,1)^d). The model's intrinsic randomness
-// (particles, Markov history, sticking draws: everything it draws from make_rng(seed, index,
-// ...)) is one more input group W, keyed by the sample index the row is evaluated as:
-// W_A,j = index j, W_B,j = index kSobolHistoryOffset + j (disjoint from every A index, the
-// same for any N, thread count or batch schedule). The N (d + 3) evaluations are pipeline rows
-// k = v N + j, run through run_samples by SaltelliEvaluator:
-//   v = 0      A_j     = (a_j, W_A,j)
-//   v = 1      B_j     = (b_j, W_B,j)
-//   v = 2 + i  AB_i,j  = (a_j with coordinate i from b_j, W_A,j)
-//   v = d + 2  BA_W,j  = (b_j, W_A,j)   (B with A's history: W's column of the design)
-// A batch of consecutive rows k maps to consecutive base rows, so this needs no change to the
-// evaluator interface (a batch that crosses a variant boundary is split in two calls).
-//
-// Estimators, with f centred at the pooled mean m of f(A) and f(B), V their variance (2N - 1):
-//   S_i  = (1/N) Σ_j f(B)_j (f(AB_i)_j - f(A)_j) / V      (Saltelli 2010, Table 2 (b))
-//   ST_i = (1/2N) Σ_j (f(A)_j - f(AB_i)_j)² / V           (Jansen 1999; Saltelli 2010 (f))
-//   S_W  = (1/N) Σ_j f(A)_j (f(BA_W)_j - f(B)_j) / V      (the same, A and B swapped)
-//   ST_W = (1/2N) Σ_j (f(B)_j - f(BA_W)_j)² / V
-//   S_i|W = (1/N) Σ_j f(BA_W)_j (f(AB_i)_j - f(A)_j) / V  (fixed-history index)
-// B_j and AB_i,j share only x_i, so S_i is the classical Var(E[Y | x_i]) / V; A_j and AB_i,j
-// differ only in x_i, so ST_i = E[Var(Y | x_~i, W)] / V is the classical total effect (it
-// includes x_i's interactions with W). BA_W,j shares (x_i, W) with AB_i,j and W with A_j, so
-// S_i|W = (Var E[Y | x_i, W] - Var E[Y | W]) / V = S_i + S_iW: x_i's first-order effect with
-// the history held common, its main effect plus its interaction with the history (what this
-// code reported as S_i before W had its own column). For a model without intrinsic
-// randomness f(BA_W) = f(B) bit for bit: S_W = ST_W = 0 and S_i|W = S_i exactly.
-// Bootstrap: B replicates resample the N base rows with replacement (replicate b from
-// make_rng(seed, b, Stream::sobol_bootstrap)); intervals are the percentile intervals at the
-// run's confidence. Everything after run_samples is serial or per-replicate, so results are
-// bit-identical at any thread count.
-//
-// Outputs of the life model: life (min(life, horizon)), log_life = ln(life + 1) (the + 1
-// flight keeps lives of 0, valves failed when new, finite), and b10_indicator =
-// 1{life <= B10 of the A sample} (B10 the order statistic X_(ceil(N/10)) of f(A)): its indices
-// are those of the probability of failure by the B10 life.
+// 181:259-270), with the model's intrinsic randomness (everything drawn from make_rng) as one
+// more input group W: W_A,j = sample index j, W_B,j = kSobolHistoryOffset + j. The N (d + 3)
+// rows k = v N + j (v = 0: A, 1: B, 2 + i: AB_i, d + 2: BA_W, B with A's history) run through
+// run_samples; estimators S_i, ST_i (Jansen), S_W, ST_W, S_i|W; percentile-bootstrap intervals
+// over the base rows (Stream::sobol_bootstrap). Bit-identical at any thread count.
+// docs/methods.md "Global: Sobol indices" gives the design, the estimators and the outputs.
 #include <cstdint>
 #include <limits>
 #include <optional>

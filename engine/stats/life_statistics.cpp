@@ -1,4 +1,4 @@
-#include "engine/stats/run_statistics.hpp"
+#include "engine/stats/life_statistics.hpp"
 
 #include <algorithm>
 #include <cassert>

@@ -1,23 +1,11 @@
 #pragma once
-// Statistics of a run's accumulated lives, distribution-free wherever possible.
-//
-// B-lives: B_p is the life by which a fraction p has failed, estimated by the order
-// statistic X_(k), k = ceil(n p). Censoring is Type I at the horizon H (all censored samples
-// survive past H), so every X_(k) with k <= failures is an exact observed order statistic and
-// X_(k) for k > failures is only known to exceed H: such a B-life is reported as null,
-// "censored". Bounds are order statistics X_(l), X_(u) with ranks from the binomial
-// distribution of B = #{X_i <= x_p} ~ Bin(n, p): P(X_(l) <= x_p <= X_(u)) = P(l <= B <= u-1),
-// each tail <= alpha/2 (boost::math::binomial_distribution quantile/cdf). This holds for any
-// continuous life distribution, so coverage >= the confidence level.
-// R(N) = 1 - F(N) with Clopper-Pearson exact bounds (boost find_{lower,upper}_bound_on_p).
-// The mean is of min(life, H) (restricted mean if anything is censored) with a normal
-// interval mean +- z se.
-// After the exact-storage cap the same estimators run on the quantile sketch: values then
-// carry the sketch's relative error (< relative_width; exact for the zero-life atom and any
-// value alone in its bin) and bounds use the bins' exact extents outward; R(N) then takes the
-// failure count's exact bracket from the sketch (Clopper-Pearson outward from it).
-// life_quantile() is the one B-life estimator: life.b*, the convergence trace, the progress
-// line and the B10 stopping rule all call it.
+// Statistics of a run's accumulated lives, distribution-free wherever possible: B_p the order
+// statistic X_(k), k = ceil(n p), with binomial rank bounds (coverage >= the confidence for
+// any continuous life distribution), null ("censored") beyond the Type I horizon H; R(N) with
+// Clopper-Pearson bounds; the mean of min(life, H) with a normal interval. Past the
+// exact-storage cap the same estimators run on the quantile sketch, bounds outward over the
+// bins' extents. life_quantile() is the one B-life estimator (life.b*, the convergence trace,
+// the progress line, the B10 stopping rule). docs/methods.md "Life statistics".
 #include <array>
 #include <cstdint>
 #include <optional>
