@@ -23,6 +23,16 @@ constexpr double kT0 = 1200.0, kRho = 1070.0;
 double per_flight(double rate) {
   return kT0 * rate / kRho;
 }
+// A Markov trajectory between min_class and max_class.
+TrajectoryParams markov(double p_up, double p_down, int min_class, int max_class) {
+  TrajectoryParams t;
+  t.kind = TrajectoryKind::markov;
+  t.p_up = p_up;
+  t.p_down = p_down;
+  t.min_class = min_class;
+  t.max_class = max_class;
+  return t;
+}
 }  // namespace
 
 TEST_CASE("single-class erosion life is Eq. 50", "[life]") {
@@ -101,12 +111,7 @@ TEST_CASE("list trajectory holds its last class", "[trajectory]") {
 }
 
 TEST_CASE("Markov step respects probabilities, bounds and resets", "[trajectory]") {
-  TrajectoryParams t;
-  t.kind = TrajectoryKind::markov;
-  t.p_up = 0.3;
-  t.p_down = 0.1;
-  t.min_class = 5;
-  t.max_class = 8;
+  TrajectoryParams t = markov(0.3, 0.1, 5, 8);
   CHECK(markov_next_class(t, 6, 1, 0.29) == 7);
   CHECK(markov_next_class(t, 6, 1, 0.35) == 5);
   CHECK(markov_next_class(t, 6, 1, 0.5) == 6);
@@ -160,12 +165,7 @@ TEST_CASE("the first sticking flight is geometric in p", "[life][sticking]") {
 TEST_CASE("a Markov trajectory step follows its transition matrix", "[trajectory]") {
   // p_up = 0.3, p_down = 0.2 between classes 5 and 8: from 6 the row (5, 6, 7) is
   // (0.2, 0.5, 0.3); from the bounds the blocked move stays.
-  TrajectoryParams t;
-  t.kind = TrajectoryKind::markov;
-  t.p_up = 0.3;
-  t.p_down = 0.2;
-  t.min_class = 5;
-  t.max_class = 8;
+  TrajectoryParams t = markov(0.3, 0.2, 5, 8);
   t.start_class = 6;
   constexpr int kN = 100000;
   for (const int from : {5, 6, 8}) {
@@ -193,11 +193,8 @@ TEST_CASE("a Markov trajectory step follows its transition matrix", "[trajectory
 }
 
 TEST_CASE("the trajectory step draws a uniform only for a Markov move", "[trajectory]") {
-  TrajectoryParams t;
-  t.kind = TrajectoryKind::markov;
-  t.p_up = 1.0;
+  TrajectoryParams t = markov(1.0, 0.0, -2, 12);
   t.start_class = 6;
-  t.max_class = 12;
   int draws = 0;
   const auto u = [&] {
     ++draws;
