@@ -1,26 +1,11 @@
 #pragma once
 // Sampling plans over the D uncertain-parameter dimensions: sample i gets a point
-// u in (0,1)^D (strictly inside, u_j in [2^-53, 1 - 2^-53], so quantile(dist, u_j) is always
-// finite), and distributions/ maps each u_j to a value. The point is a pure function of
-// (seed, i, plan settings): which thread or batch computes it never matters.
-//
-// - monte_carlo: u_j from the parameters stream of sample i (make_rng(seed, i, parameters)).
-// - latin_hypercube: blocks of L consecutive samples (block b = i / L, position k = i % L);
-//   in each block and dimension j the strata are a permutation pi_{b,j} of 0..L-1
-//   (Fisher-Yates with Boost.Random on make_rng(seed, b, lhs_permutation, j)) and
-//   u_ij = (pi_{b,j}(k) + v_ij) / L with the jitter v_ij from the parameters stream of i.
-//   Every complete block is a Latin hypercube of size L. For a fixed sample count N <= 2^20
-//   use L = N (one design). With a stopping rule the final N is unknown, so use a fixed L
-//   (default 4096): each block is stratified, so the additive (main-effect) part of the
-//   variance is removed except in the last, partial block, whose points are still uniform
-//   (the estimate stays unbiased).
-// - sobol: sample i = point i of boost::random::sobol (Joe-Kuo direction numbers, 64-bit,
-//   Gray-code order, point 0 = the origin) with a random digital shift: the integer
-//   coordinates are XORed with one 64-bit word per dimension hashed from (seed, dimension).
-//   The shift keeps the (t,m,s)-net structure (each 1-D projection of the first 2^m points has
-//   one point per dyadic interval of width 2^-m) and makes every point uniform on (0,1)^D,
-//   so estimates are unbiased and independent seeds give an error estimate. For best
-//   balance stop at N = 2^m. Up to 3667 dimensions.
+// u in (0,1)^D (u_j in [2^-53, 1 - 2^-53], so quantile(dist, u_j) is always finite), a pure
+// function of (seed, i, plan settings): which thread or batch computes it never matters.
+// monte_carlo: u from the parameters stream of sample i; latin_hypercube: blocks of L samples,
+// each a Latin hypercube (strata permuted per block and dimension, jitter from the parameters
+// stream); sobol: Joe-Kuo points in Gray-code order with a random digital shift per
+// dimension. docs/methods.md "Sampling plans" gives the constructions and their properties.
 #include <cstdint>
 #include <memory>
 #include <optional>
