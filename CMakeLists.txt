@@ -54,7 +54,7 @@ if(SERVOLIFE_WERROR)
   target_compile_options(servolife_warnings INTERFACE -Werror)
 endif()
 
-# ---- MPI (optional; README "Running on a cluster") ---------------------------------------
+# ---- MPI (optional; docs/running.md "Running on a cluster") ---------------------------------------
 # -DSERVOLIFE_MPI=ON builds `mpirun -np K servolife run ...` (engine/mpi_*.cpp, Debian
 # libopenmpi-dev + openmpi-bin) and its tests. Off by default: nothing MPI-related is built.
 option(SERVOLIFE_MPI "Distribute runs over MPI ranks (Open MPI)" OFF)

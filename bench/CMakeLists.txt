@@ -1,4 +1,4 @@
-# Google Benchmark programs, one per bench/bench_*.cpp. Reported in the README, never asserted.
+# Google Benchmark programs, one per bench/bench_*.cpp. Reported in docs/performance.md, never asserted.
 # serial_reference.cpp: the straightforward serial life model the engine is timed against
 # (bench_serial_reference; checked by tests/test_serial_reference, which compiles it itself).
 add_library(servolife_serial_reference STATIC serial_reference.cpp)

@@ -1,6 +1,6 @@
 // Engine costs that do not depend on the physics: per-sample RNG creation (and the engines
 // it was chosen against), sampling-plan points, accumulation, and the pipeline's overhead per
-// sample with a trivial evaluator. Reported in the README, never asserted.
+// sample with a trivial evaluator. Reported in docs/performance.md, never asserted.
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -12,11 +12,11 @@
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/ranlux.hpp>
 
-#include "engine/stats/accumulator.hpp"
 #include "engine/mc/pipeline.hpp"
 #include "engine/mc/random_streams.hpp"
-#include "engine/stats/life_statistics.hpp"
 #include "engine/mc/sampling_plan.hpp"
+#include "engine/stats/accumulator.hpp"
+#include "engine/stats/life_statistics.hpp"
 
 using namespace servolife;
 

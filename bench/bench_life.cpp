@@ -2,7 +2,7 @@
 // one life sample of uq-baseline (LifeEvaluator::evaluate on a batch), and run_samples at 1
 // and 2 threads on configs/uq-baseline.toml (uncertain inputs, Markov trajectory) and on
 // configs/baseline.toml (every input fixed, progressive trajectory). Counters are full life
-// samples per second. Reported in the README, never asserted.
+// samples per second. Reported in docs/performance.md, never asserted.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -12,8 +12,8 @@
 #include "engine/config/config.hpp"
 #include "engine/config/model_setup.hpp"
 #include "engine/mc/pipeline.hpp"
-#include "engine/run/run_setup.hpp"
 #include "engine/mc/sampling_plan.hpp"
+#include "engine/run/run_setup.hpp"
 #include "models/pilot_gain.hpp"
 
 using namespace servolife;

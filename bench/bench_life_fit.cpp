@@ -8,9 +8,9 @@
 #include <benchmark/benchmark.h>
 #include <boost/math/distributions/weibull.hpp>
 
+#include "engine/mc/random_streams.hpp"
 #include "engine/stats/kaplan_meier.hpp"
 #include "engine/stats/life_fit.hpp"
-#include "engine/mc/random_streams.hpp"
 
 namespace {
 

@@ -1,6 +1,6 @@
 // The straightforward serial implementation (bench/serial_reference.hpp) on
 // configs/uq-baseline.toml and configs/baseline.toml: samples [0, N) one by one, plan point,
-// model, Accumulator::add. Beside bench_life's BM_RunSamples (the engine) in the README
+// model, Accumulator::add. Beside bench_life's BM_RunSamples (the engine) in docs/performance.md
 // "Performance" table. Reported, never asserted.
 #include <cstdint>
 #include <string>

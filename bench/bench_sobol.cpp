@@ -1,14 +1,14 @@
 // Costs of the Sobol-index machinery apart from the model: the Saltelli design through
 // run_samples with a cheap model (Ishigami: the design and pipeline overhead per row), the
 // estimators over N base rows, and one bootstrap replicate at the life model's d = 14.
-// Reported in the README, never asserted.
+// Reported in docs/performance.md, never asserted.
 #include <cstdint>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
-#include "engine/run/analytic_models.hpp"
 #include "engine/mc/random_streams.hpp"
+#include "engine/run/analytic_models.hpp"
 #include "engine/studies/sobol.hpp"
 
 using namespace servolife;

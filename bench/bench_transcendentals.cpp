@@ -1,6 +1,6 @@
 // Throughput of the libm functions on the per-sample path (glibc, scalar), over 1024
-// arguments in the ranges the life model uses: the bound of README "Performance" (count per
-// sample x cost per call). Reported in the README, never asserted.
+// arguments in the ranges the life model uses: the bound of docs/performance.md (count per
+// sample x cost per call). Reported in docs/performance.md, never asserted.
 #include <array>
 #include <cmath>
 #include <cstddef>

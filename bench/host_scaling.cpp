@@ -7,7 +7,8 @@
 // at ~1.75x on a perfect machine; the first version of this program did.) Each
 // repetition (default 10) times 1 thread, then THREADS, back to back, and prints their ratio
 // scaled to a speed-up; the median and range follow. Compare with `servolife bench`'s
-// speed-up: a pipeline cannot scale better than this. Reported in the README, never asserted.
+// speed-up: a pipeline cannot scale better than this. Reported in docs/performance.md, never
+// asserted.
 #include <algorithm>
 #include <chrono>
 #include <cmath>

@@ -1,8 +1,8 @@
 #pragma once
 // A straightforward serial implementation of the per-sample life model of
-// engine/run/life_evaluator (README "How a Monte-Carlo sample works"): the baseline a careful
-// engineer writes first, kept to time the engine against (bench/bench_serial_reference.cpp,
-// README "Performance") and to check it (tests/test_serial_reference.cpp).
+// engine/run/life_evaluator (docs/methods.md "How a Monte-Carlo sample works"): the baseline a
+// careful engineer writes first, kept to time the engine against (bench/bench_serial_reference.cpp,
+// docs/performance.md) and to check it (tests/test_serial_reference.cpp).
 //
 // One sample at a time, in index order, plain loops over the models/ functions: a quantile and
 // the angular moments (Gauss-Legendre in theta) for every clamping particle, a mass quantile
@@ -19,12 +19,12 @@
 #include <vector>
 
 #include "distributions/rosin_rammler_strata.hpp"
-#include "engine/stats/accumulator.hpp"
 #include "engine/config/config.hpp"
-#include "engine/run/run_setup.hpp"
-#include "engine/mc/sampling_plan.hpp"
 #include "engine/config/uncertain_inputs.hpp"
 #include "engine/mc/random_streams.hpp"
+#include "engine/mc/sampling_plan.hpp"
+#include "engine/run/run_setup.hpp"
+#include "engine/stats/accumulator.hpp"
 #include "models/erosion.hpp"
 #include "models/life.hpp"
 #include "models/sticking.hpp"

@@ -58,13 +58,15 @@ inline Result run_with_prefix(const std::string& prefix, const std::string& args
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out, err};
 }
 
-inline Result run(const std::string& args) { return run_with_prefix("", args); }
+inline Result run(const std::string& args) {
+  return run_with_prefix("", args);
+}
 
 // `servolife args` killed after `seconds` by timeout(1) (exit 137), for inputs that once hung
 // it (a FIFO as a config, values a solver could not meet).
 inline Result run_limited(const std::string& args, int seconds = 60) {
   std::string prefix = "timeout -s KILL ";  // appended, not `+`: a GCC 12 -Warray-bounds false
-  prefix += std::to_string(seconds);         // positive fires on the concatenation
+  prefix += std::to_string(seconds);        // positive fires on the concatenation
   prefix += ' ';
   return run_with_prefix(prefix, args);
 }

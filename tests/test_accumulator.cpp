@@ -10,10 +10,10 @@
 #include <boost/math/distributions/lognormal.hpp>
 #include <catch2/catch.hpp>
 
-#include "engine/stats/accumulator.hpp"
-#include "engine/stats/quantile_sketch.hpp"
 #include "engine/mc/random_streams.hpp"
+#include "engine/stats/accumulator.hpp"
 #include "engine/stats/life_statistics.hpp"
+#include "engine/stats/quantile_sketch.hpp"
 
 using namespace servolife;
 

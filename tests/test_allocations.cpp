@@ -32,8 +32,8 @@
 
 #include "engine/config/config.hpp"
 #include "engine/mc/pipeline.hpp"
-#include "engine/run/run_setup.hpp"
 #include "engine/mc/sampling_plan.hpp"
+#include "engine/run/run_setup.hpp"
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define SERVOLIFE_COUNT_MALLOC 0

@@ -1,4 +1,4 @@
-// `servolife bench`: the JSON schema of README "Performance", what its numbers must satisfy by
+// `servolife bench`: the JSON schema of docs/performance.md, what its numbers must satisfy by
 // construction (shares sum to 1, speed-up 1 at the first thread count, efficiency = speed-up /
 // thread ratio, the median among the runs), and bad input (exit 2). Nothing here is timed.
 #include <catch2/catch.hpp>

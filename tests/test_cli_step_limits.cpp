@@ -27,7 +27,6 @@ using servolife::test::temp_path;
 
 namespace {
 
-
 // The baseline with each `key = ` line (the first one, at the start of a line) given a value.
 std::string config_with(const std::vector<std::pair<std::string, std::string>>& edits,
                         const std::string& name) {
@@ -175,9 +174,9 @@ TEST_CASE("solver keys the solver cannot take are refused, exit 2 naming the key
 
 TEST_CASE("sensitivity thins its printed series like step", "[cli]") {
   // 100 s every 0.1 ms once printed 104 MB of JSON (1,000,001 samples of 17 sensitivities).
-  const Result r = run_limited("sensitivity " + config_with({{"horizon_s", "100.0"}}, "sens100") +
-                                   " --param kp,Ff --json",
-                               60);
+  const Result r = run_limited(
+      "sensitivity " + config_with({{"horizon_s", "100.0"}}, "sens100") + " --param kp,Ff --json",
+      60);
   REQUIRE(r.exit_code == 0);
   const json j = json::parse(r.out);
   CHECK(j["series_stride"].get<int>() == 50);
@@ -185,10 +184,8 @@ TEST_CASE("sensitivity thins its printed series like step", "[cli]") {
   CHECK(j["series"]["dPs_dparam"]["kp"].size() == 20001);
   CHECK(j["series"]["t_s"].back().get<double>() == Approx(100.0));
   // The steady sensitivities do not depend on the horizon (Eq. 17 at rest).
-  const json base = json::parse(run_limited("sensitivity " + config_with({}, "sens015") +
-                                                " --param kp,Ff --json",
-                                            60)
-                                    .out);
+  const json base = json::parse(
+      run_limited("sensitivity " + config_with({}, "sens015") + " --param kp,Ff --json", 60).out);
   CHECK(base["series_stride"].get<int>() == 1);
   CHECK(j["steady_state"]["kp"].get<double>() == base["steady_state"]["kp"].get<double>());
   // The CSV has the same rows.

@@ -9,9 +9,9 @@
 #include <catch2/catch.hpp>
 
 #include "engine/config/config.hpp"
+#include "engine/toml/reader.hpp"
 #include "engine/util/input_error.hpp"
 #include "engine/util/sha256.hpp"
-#include "engine/toml/reader.hpp"
 
 #include "config_support.hpp"
 

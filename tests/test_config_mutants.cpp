@@ -224,10 +224,7 @@ std::vector<Mutant> mutants_of(const std::string& config) {
       for (int v = 0; v < 2; ++v) {
         const std::string value =
             k.kind == 'i' ? ints[static_cast<std::size_t>(v)] : floats[static_cast<std::size_t>(v)];
-        Mutant m{id + "extreme" + std::to_string(v),
-                 with_value(lines, k, value),
-                 {at},
-                 true};
+        Mutant m{id + "extreme" + std::to_string(v), with_value(lines, k, value), {at}, true};
         out.push_back(std::move(m));
       }
     }
@@ -323,9 +320,9 @@ TEST_CASE("mutants of the analytic configs are refused by sobol") {
 
 TEST_CASE("every shipped config has mutants of every kind") {
   std::size_t total = 0;
-  const std::vector<std::string> covered = {"baseline.toml",      "uq-baseline.toml",
-                                            "paper-table3.toml",  "example-my-valve.toml",
-                                            "ishigami.toml",      "linear.toml"};
+  const std::vector<std::string> covered = {"baseline.toml",     "uq-baseline.toml",
+                                            "paper-table3.toml", "example-my-valve.toml",
+                                            "ishigami.toml",     "linear.toml"};
   for (const auto& entry : fs::directory_iterator(fs::path(kSource) / "configs")) {
     if (entry.path().extension() != ".toml") continue;
     INFO("a new shipped config needs its TEST_CASE above: " << entry.path().filename().string());

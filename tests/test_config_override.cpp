@@ -9,8 +9,8 @@
 #include "engine/util/input_error.hpp"
 
 using namespace servolife;
-using servolife::test::override_error;
 using servolife::test::baseline_text;
+using servolife::test::override_error;
 
 namespace {
 

@@ -16,8 +16,8 @@
 
 #include "cli_support.hpp"
 #include "distributions/parameter_distribution.hpp"
-#include "engine/toml/reader.hpp"
 #include "engine/config/uncertain_inputs.hpp"
+#include "engine/toml/reader.hpp"
 
 using nlohmann::json;
 

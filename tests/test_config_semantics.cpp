@@ -8,8 +8,8 @@
 #include "cli_support.hpp"
 #include "config_support.hpp"
 #include "engine/config/override.hpp"
-#include "engine/util/input_error.hpp"
 #include "engine/toml/reader.hpp"
+#include "engine/util/input_error.hpp"
 
 using namespace servolife;
 using servolife::test::override_error;
@@ -82,9 +82,9 @@ TEST_CASE("eccentricity_um beside an uncertain eccentricity_fraction is inert", 
                                 "\"clamping.geometry.eccentricity_fraction\" ("));
   CHECK_THAT(e, Catch::Contains("uq-baseline.toml:252) sets it"));
   // Both uncertain: the second one is refused at load, naming both lines.
-  std::string text = test::replace(
-      test::read_file(kUq), "path = \"clamping.geometry.aspect_ratio\"",
-      "path = \"clamping.geometry.eccentricity_um\"");
+  std::string text =
+      test::replace(test::read_file(kUq), "path = \"clamping.geometry.aspect_ratio\"",
+                    "path = \"clamping.geometry.eccentricity_um\"");
   text = test::replace(text, "lower = 1.2\nmode = 1.5\nupper = 2.0",
                        "lower = 0.3\nmode = 0.5\nupper = 0.6");
   const std::string load = test::error_of(text);
@@ -119,10 +119,10 @@ TEST_CASE("An uncertain eq32 input is refused with the curve gain model", "[sema
   CHECK_THAT(e, Catch::Contains("\"pilot_gain.eq32.e0_mm\" is not read by the life model: "
                                 "pilot_gain.model = \"curve\" (bad.toml:"));
   // With model = "eq32" it is read, and the curve's keys are inert.
-  const std::string eq32 = with_uncertain("pilot_gain.eq32.e0_mm", "model = \"curve\"",
-                                          "model = \"eq32\"");
-  const std::string text = test::replace(eq32, "lower = 0.1\nupper = 0.2",
-                                         "lower = 0.13\nupper = 0.15");
+  const std::string eq32 =
+      with_uncertain("pilot_gain.eq32.e0_mm", "model = \"curve\"", "model = \"eq32\"");
+  const std::string text =
+      test::replace(eq32, "lower = 0.1\nupper = 0.2", "lower = 0.13\nupper = 0.15");
   const Config c = load_config_string(text, "eq32.toml");
   CHECK(use_of(c, "pilot_gain.eq32.e0_mm") == KeyUse::Kind::read);
   CHECK(use_of(c, "pilot_gain.curve.kp_Pa_per_m") == KeyUse::Kind::inert);
@@ -131,8 +131,8 @@ TEST_CASE("An uncertain eq32 input is refused with the curve gain model", "[sema
 TEST_CASE("sobol and run refuse a config whose uncertain input is inert", "[semantics][cli]") {
   const std::string cfg = test::temp_path("inert_input.toml").string();
   std::ofstream(cfg) << with_uncertain("life.trajectory.p_up");
-  for (const std::string& cmd : {"sobol " + cfg + " --samples 8 --bootstrap 0",
-                                "run " + cfg + " --samples 8"}) {
+  for (const std::string& cmd :
+       {"sobol " + cfg + " --samples 8 --bootstrap 0", "run " + cfg + " --samples 8"}) {
     INFO(cmd);
     const auto r = test::run(cmd);
     CHECK(r.exit_code == 2);

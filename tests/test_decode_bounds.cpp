@@ -3,8 +3,8 @@
 // is refused before the bins are allocated (seen while writing the checkpoint fuzz target).
 #include <catch2/catch.hpp>
 
-#include "engine/util/byte_io.hpp"
 #include "engine/stats/quantile_sketch.hpp"
+#include "engine/util/byte_io.hpp"
 
 using namespace servolife;
 

@@ -12,9 +12,9 @@
 #include "engine/config/config.hpp"
 #include "engine/config/derived_params.hpp"
 #include "engine/config/override.hpp"
-#include "engine/toml/reader.hpp"
 #include "engine/config/uncertain_inputs.hpp"
 #include "engine/run/life_evaluator.hpp"
+#include "engine/toml/reader.hpp"
 
 using namespace servolife;
 using test::replace;

@@ -34,12 +34,12 @@ TEST_CASE("every repository path the documents cite exists", "[docs]") {
       R"((?:^|[^A-Za-z0-9_./-])((?:engine|models|distributions|tests|bench|configs|scripts|docs|cmake|\.ci)/[A-Za-z0-9_./+-]*[A-Za-z0-9_/])([*<]?))";
   std::size_t cited = 0;
   for (const fs::path& doc : documents) {
-    for (const auto& m : servolife::test::regex_find_all(servolife::test::read_file(doc.string()),
-                                                         path_pattern)) {
+    for (const auto& m :
+         servolife::test::regex_find_all(servolife::test::read_file(doc.string()), path_pattern)) {
       if (!m[2].empty()) continue;  // a glob (tests/test_*.cpp) or a placeholder (corpus_<name>)
       const fs::path p = root / m[1];
-      const bool exists = fs::exists(p) || fs::exists(p.string() + ".hpp") ||
-                          fs::exists(p.string() + ".cpp");
+      const bool exists =
+          fs::exists(p) || fs::exists(p.string() + ".hpp") || fs::exists(p.string() + ".cpp");
       INFO(doc.filename().string() << " cites " << m[1]);
       CHECK(exists);
       ++cited;

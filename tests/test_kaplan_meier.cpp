@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
-#include "engine/stats/kaplan_meier.hpp"
 #include "engine/run/summary.hpp"
+#include "engine/stats/kaplan_meier.hpp"
 
 using namespace servolife;
 
@@ -143,7 +143,8 @@ TEST_CASE("run: life_fits, kaplan_meier and life_histogram in summary.json", "[c
     std::filesystem::remove_all(dir);
     const auto& fits = j["life_fits"];
     CHECK(fits["fitted_on"].is_string());
-    // uq-baseline: > 10 % of the valves fail at installation (README, Results).
+    // uq-baseline: > 10 % of the valves fail at installation (docs/user-guide.md, uq-baseline
+    // results).
     CHECK(fits["zero_life"]["count"].get<int>() > 100);
     CHECK(fits["zero_life"]["lower"].get<double>() < fits["zero_life"]["fraction"].get<double>());
     for (const char* family : {"weibull", "lognormal"}) {

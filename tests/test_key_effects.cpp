@@ -10,15 +10,15 @@
 #include <string>
 #include <vector>
 
-#include <catch2/catch.hpp>
 #include <toml++/toml.h>
+#include <catch2/catch.hpp>
 
 #include "cli_support.hpp"
 #include "engine/config/config.hpp"
 #include "engine/config/override.hpp"
-#include "engine/util/input_error.hpp"
 #include "engine/studies/sweep.hpp"
 #include "engine/toml/reader.hpp"
+#include "engine/util/input_error.hpp"
 
 using namespace servolife;
 
@@ -32,7 +32,8 @@ struct Leaf {
 
 void collect(const toml::table& t, const std::string& prefix, std::vector<Leaf>& out) {
   for (auto&& [k, v] : t) {
-    const std::string p = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    const std::string p =
+        prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     if (const auto* sub = v.as_table()) {
       collect(*sub, p, out);
     } else if (const auto* arr = v.as_array(); arr != nullptr && arr->is_array_of_tables()) {
@@ -119,8 +120,8 @@ bool changed(const Outcome& a, const Outcome& b, double tol = 1e-9) {
 std::vector<double> perturbations(const Leaf& k) {
   if (k.integer) return {k.value + 1, k.value - 1};
   if (k.value == 0.0) return {0.01, 0.5};
-  return {k.value * 1.01, k.value * 0.99, k.value * 0.1, k.value * 10.0, k.value * 0.01,
-          k.value * 0.001};
+  return {k.value * 1.01, k.value * 0.99, k.value * 0.1,
+          k.value * 10.0, k.value * 0.01, k.value * 0.001};
 }
 
 void check_config(const std::string& file) {

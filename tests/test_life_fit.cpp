@@ -10,9 +10,9 @@
 #include <catch2/catch.hpp>
 
 #include "distributions/goodness_of_fit.hpp"
+#include "engine/mc/random_streams.hpp"
 #include "engine/stats/life_fit.hpp"
 #include "engine/stats/life_fit_detail.hpp"
-#include "engine/mc/random_streams.hpp"
 
 using namespace servolife;
 

@@ -135,7 +135,7 @@ TEST_CASE("Tornado rows for uncertain inputs at their 10 % / 90 % quantiles", "[
   CHECK(r.nominal == Approx(3.0).epsilon(1e-12));  // the median of uniform(2, 4)
   CHECK(r.tornado_low->x == Approx(2.2).epsilon(1e-12));
   CHECK(r.tornado_high->x == Approx(3.8).epsilon(1e-12));
-  // The clamping force grows about as h^6 (README): a tight valve lives longer.
+  // The clamping force grows about as h^6 (docs/methods.md, clamping): a tight valve lives longer.
   CHECK(r.tornado_low->stats.mean > e.base.mean);
   CHECK(r.tornado_high->stats.mean < e.base.mean);
   CHECK(*r.mean_elasticity < -1.0);

@@ -17,9 +17,9 @@
 
 #include "engine/config/config.hpp"
 #include "engine/config/model_setup.hpp"
-#include "engine/util/progress.hpp"
 #include "engine/run/run_setup.hpp"
 #include "engine/run/summary.hpp"
+#include "engine/util/progress.hpp"
 #include "models/class_life.hpp"
 #include "models/sticking.hpp"
 

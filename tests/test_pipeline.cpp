@@ -13,8 +13,8 @@
 #include <catch2/catch.hpp>
 
 #include "engine/mc/pipeline.hpp"
-#include "engine/util/progress.hpp"
 #include "engine/mc/random_streams.hpp"
+#include "engine/util/progress.hpp"
 #include "lognormal_evaluator.hpp"
 
 using namespace servolife;

@@ -166,8 +166,7 @@ TEST_CASE("an unusable samples.csv is named in the report with its line", "[repo
   const Report r = report_of("csv_bad", base_summary().dump(),
                              rows_csv({"0,1,7,erosion,0,7", "1,1,x,erosion,0,7"}));
   check_report(r);
-  CHECK(r.md.find("samples.csv line 3: life_flights is not a finite number") !=
-        std::string::npos);
+  CHECK(r.md.find("samples.csv line 3: life_flights is not a finite number") != std::string::npos);
 }
 
 TEST_CASE("runs whose statistics are null still give a report that says what is missing",

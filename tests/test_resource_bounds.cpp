@@ -66,7 +66,7 @@ TEST_CASE("2e7 samples of a cheap config stay below 100 MB peak RSS") {
   const auto [summary, rss_kib] = measured_run(20'000'000);
   CHECK(summary["censored_fraction"].get<double>() < 0.5);
   CHECK(summary["life"]["exact_quantiles"].get<bool>() == false);
-  // Measured 40 MiB (README "Memory bound"); the bound is 300 MB.
+  // Measured 40 MiB (docs/performance.md "Memory bound"); the bound is 300 MB.
   CHECK(rss_kib < 100 * 1024);
 }
 

@@ -63,8 +63,8 @@ TEST_CASE("engine samples equal the serial reference's, bit for bit", "[serial_r
       erosion += r.mode == FailureMode::erosion;
       clamping += r.mode == FailureMode::clamping;
     }
-    // Both failure modes occur in uq-baseline (README Results: 39 % / 61 %), so the comparison
-    // covers both paths of the walk.
+    // Both failure modes occur in uq-baseline (docs/user-guide.md, uq-baseline results: 39 % / 61
+    // %), so the comparison covers both paths of the walk.
     if (std::string(name) == "uq-baseline.toml") {
       CHECK(erosion > 0);
       CHECK(clamping > 0);

@@ -8,10 +8,10 @@
 
 #include <catch2/catch.hpp>
 
-#include "engine/run/analytic_models.hpp"
-#include "engine/util/input_error.hpp"
 #include "engine/mc/random_streams.hpp"
+#include "engine/run/analytic_models.hpp"
 #include "engine/studies/sobol.hpp"
+#include "engine/util/input_error.hpp"
 
 using namespace servolife;
 
@@ -364,9 +364,9 @@ TEST_CASE("Analytic models whose terms overflow a double are refused at the key"
   };
   CHECK(error_of(linear("2.0", "6.0")).empty());
   CHECK(error_of(linear("1e50", "1e49")).empty());  // 1e99: inside the bound
-  CHECK_THAT(error_of(linear("1.0", "1e308")),
-             Catch::Contains("big.toml:8") && Catch::Contains("'analytic.input[0].upper'") &&
-                 Catch::Contains("beyond ±1e100"));
+  CHECK_THAT(error_of(linear("1.0", "1e308")), Catch::Contains("big.toml:8") &&
+                                                   Catch::Contains("'analytic.input[0].upper'") &&
+                                                   Catch::Contains("beyond ±1e100"));
   CHECK_THAT(error_of(linear("1e308", "6.0")),
              Catch::Contains("big.toml:5") && Catch::Contains("'analytic.input[0].coefficient'") &&
                  Catch::Contains("|coefficient| ≤"));

@@ -34,11 +34,11 @@
 #include "engine/cli/cli.hpp"
 #include "engine/cli/values.hpp"
 #include "engine/config/config.hpp"
-#include "engine/util/input_error.hpp"
-#include "engine/run/life_evaluator.hpp"
 #include "engine/mc/pipeline.hpp"
-#include "engine/run/run_setup.hpp"
 #include "engine/mc/sampling_plan.hpp"
+#include "engine/run/life_evaluator.hpp"
+#include "engine/run/run_setup.hpp"
+#include "engine/util/input_error.hpp"
 #include "engine/util/version.hpp"
 
 namespace servolife {
@@ -389,7 +389,7 @@ void register_bench_command(CLI::App& app) {
   add_whole_option(
       cmd, "--repeat", [o](std::uint64_t v) { o->repeat = static_cast<int>(v); }, 1, 1000,
       "1 to 1000", "R", "Timed runs per thread count", "5");
-  cmd->add_flag("--json", o->json, "Print one JSON document (schema in README \"Performance\")");
+  cmd->add_flag("--json", o->json, "Print one JSON document (schema in docs/performance.md)");
   cmd->callback([o] { run_bench(*o); });
 }
 

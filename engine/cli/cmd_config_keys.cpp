@@ -18,8 +18,8 @@
 #include "distributions/parameter_distribution.hpp"
 #include "engine/cli/cli.hpp"
 #include "engine/config/config.hpp"
-#include "engine/toml/reader.hpp"
 #include "engine/config/uncertain_inputs.hpp"
+#include "engine/toml/reader.hpp"
 
 namespace servolife {
 
@@ -333,7 +333,8 @@ void print_markdown_distributions(std::ostream& os) {
 void print_markdown_inputs(std::ostream& os) {
   os << "## Uncertain inputs\n\n"
         "The config keys an `[[uncertainty.parameter]]` may name as `path` "
-        "(`engine/config/uncertain_inputs.cpp`). A distribution's values are in the key's unit and its "
+        "(`engine/config/uncertain_inputs.cpp`). A distribution's values are in the key's unit and "
+        "its "
         "support must lie in the allowed range.\n\n"
         "| `path` | Unit | Allowed |\n|---|---|---|\n";
   for (const InputDefinition& d : input_definitions()) {

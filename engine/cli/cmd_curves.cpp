@@ -9,11 +9,11 @@
 #include "engine/cli/cli.hpp"
 #include "engine/cli/values.hpp"
 #include "engine/config/config.hpp"
+#include "engine/config/model_setup.hpp"
 #include "engine/deterministic/command_inputs.hpp"
 #include "engine/deterministic/figures.hpp"
-#include "engine/util/json.hpp"
 #include "engine/deterministic/model_guard.hpp"
-#include "engine/config/model_setup.hpp"
+#include "engine/util/json.hpp"
 
 namespace servolife {
 

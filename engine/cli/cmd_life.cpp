@@ -10,10 +10,10 @@
 
 #include "engine/cli/cli.hpp"
 #include "engine/config/config.hpp"
+#include "engine/config/model_setup.hpp"
+#include "engine/deterministic/model_guard.hpp"
 #include "engine/util/input_error.hpp"
 #include "engine/util/json.hpp"
-#include "engine/deterministic/model_guard.hpp"
-#include "engine/config/model_setup.hpp"
 
 namespace servolife {
 

@@ -9,10 +9,10 @@
 
 #include "engine/cli/cli.hpp"
 #include "engine/cli/values.hpp"
+#include "engine/run/run_setup.hpp"
 #include "engine/util/input_error.hpp"
 #include "engine/util/json.hpp"
 #include "engine/util/output.hpp"
-#include "engine/run/run_setup.hpp"
 #include "models/failure_mode.hpp"
 
 namespace servolife {

@@ -7,13 +7,13 @@
 #include <fmt/format.h>
 
 #include "engine/cli/cli.hpp"
-#include "engine/util/output.hpp"
 #include "engine/report/charts.hpp"
 #include "engine/report/html.hpp"
 #include "engine/report/inputs.hpp"
 #include "engine/report/markdown.hpp"
 #include "engine/report/studies.hpp"
 #include "engine/run/run_dir.hpp"
+#include "engine/util/output.hpp"
 
 namespace servolife {
 

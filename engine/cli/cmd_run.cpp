@@ -9,17 +9,17 @@
 
 #include <fmt/format.h>
 
-#include "engine/mc/checkpoint.hpp"
 #include "engine/cli/cli.hpp"
 #include "engine/cli/study_command.hpp"
 #include "engine/cli/values.hpp"
-#include "engine/util/input_error.hpp"
+#include "engine/mc/checkpoint.hpp"
 #include "engine/mc/mpi_run.hpp"
-#include "engine/util/output.hpp"
-#include "engine/util/progress.hpp"
 #include "engine/run/run_dir.hpp"
 #include "engine/run/run_setup.hpp"
 #include "engine/run/samples_csv.hpp"
+#include "engine/util/input_error.hpp"
+#include "engine/util/output.hpp"
+#include "engine/util/progress.hpp"
 #include "engine/util/sha256.hpp"
 #include "engine/util/signals.hpp"
 

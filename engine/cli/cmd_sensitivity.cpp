@@ -10,9 +10,9 @@
 #include "engine/cli/cli.hpp"
 #include "engine/cli/values.hpp"
 #include "engine/config/config.hpp"
-#include "engine/util/input_error.hpp"
 #include "engine/deterministic/command_inputs.hpp"
 #include "engine/deterministic/figures.hpp"
+#include "engine/util/input_error.hpp"
 #include "engine/util/json.hpp"
 #include "models/trajectory_sensitivity.hpp"
 

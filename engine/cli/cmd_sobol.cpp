@@ -7,18 +7,18 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "engine/run/analytic_models.hpp"
 #include "engine/cli/cli.hpp"
 #include "engine/cli/study_command.hpp"
 #include "engine/cli/values.hpp"
-#include "engine/util/input_error.hpp"
-#include "engine/util/json.hpp"
-#include "engine/util/output.hpp"
-#include "engine/util/progress.hpp"
+#include "engine/run/analytic_models.hpp"
 #include "engine/run/run_setup.hpp"
 #include "engine/studies/sobol.hpp"
 #include "engine/studies/study_output.hpp"
 #include "engine/toml/limits.hpp"
+#include "engine/util/input_error.hpp"
+#include "engine/util/json.hpp"
+#include "engine/util/output.hpp"
+#include "engine/util/progress.hpp"
 #include "engine/util/version.hpp"
 
 namespace servolife {

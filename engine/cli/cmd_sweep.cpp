@@ -8,8 +8,8 @@
 #include "engine/cli/cli.hpp"
 #include "engine/cli/study_command.hpp"
 #include "engine/cli/values.hpp"
-#include "engine/util/input_error.hpp"
 #include "engine/studies/sweep.hpp"
+#include "engine/util/input_error.hpp"
 
 namespace servolife {
 

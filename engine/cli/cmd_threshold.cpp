@@ -10,10 +10,10 @@
 #include "engine/cli/cli.hpp"
 #include "engine/cli/values.hpp"
 #include "engine/config/config.hpp"
-#include "engine/util/input_error.hpp"
 #include "engine/deterministic/command_inputs.hpp"
-#include "engine/util/json.hpp"
 #include "engine/deterministic/model_guard.hpp"
+#include "engine/util/input_error.hpp"
+#include "engine/util/json.hpp"
 #include "models/failure_criteria.hpp"
 
 namespace servolife {

@@ -3,12 +3,12 @@
 #include <fmt/format.h>
 
 #include "engine/config/derived_params.hpp"
+#include "engine/config/uncertain_inputs.hpp"
+#include "engine/toml/limits.hpp"
+#include "engine/toml/reader.hpp"
 #include "engine/util/input_error.hpp"
 #include "engine/util/output.hpp"
 #include "engine/util/sha256.hpp"
-#include "engine/toml/limits.hpp"
-#include "engine/toml/reader.hpp"
-#include "engine/config/uncertain_inputs.hpp"
 
 namespace servolife {
 
@@ -37,9 +37,8 @@ void check_uncertain_paths(Config& c, TomlDocument& doc) {
     if (replaced.empty()) continue;
     if (life_model_use(doc, replaced).kind == KeyUse::Kind::read) {
       doc.model_reads.erase(std::string(replaced));
-      doc.inert[std::string(replaced)] =
-          fmt::format("the uncertain input \"{}\" ({}) sets it (e1 = fraction·h per sample)",
-                      p.path, p.where);
+      doc.inert[std::string(replaced)] = fmt::format(
+          "the uncertain input \"{}\" ({}) sets it (e1 = fraction·h per sample)", p.path, p.where);
     }
   }
   for (const UncertainParameter& p : c.uncertainty) {

@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "engine/config/clamping.hpp"
+#include "engine/config/derived_params.hpp"
 #include "engine/config/erosion.hpp"
 #include "engine/config/life.hpp"
 #include "engine/config/monte_carlo.hpp"
-#include "engine/config/derived_params.hpp"
 #include "models/mission.hpp"
 #include "models/valve_params.hpp"
 

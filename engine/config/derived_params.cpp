@@ -7,10 +7,10 @@
 #include <fmt/format.h>
 
 #include "engine/config/config.hpp"
-#include "engine/util/input_error.hpp"
 #include "engine/config/model_conditions.hpp"
 #include "engine/config/model_setup.hpp"
 #include "engine/config/uncertain_inputs.hpp"
+#include "engine/util/input_error.hpp"
 #include "models/valve_nonlinear.hpp"
 
 namespace servolife {

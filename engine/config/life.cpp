@@ -81,8 +81,9 @@ TrajectoryParams read_trajectory(const TableReader& t) {
 LifeSettings read_life(const TableReader& t) {
   LifeSettings s;
   const std::vector<double> classes =
-      t.not_in_life_model("it lists the classes of `servolife life`'s table; the Monte-Carlo "
-                          "life follows [life.trajectory]")
+      t.not_in_life_model(
+           "it lists the classes of `servolife life`'s table; the Monte-Carlo "
+           "life follows [life.trajectory]")
           .numbers("report_classes", "class", Range::closed(-2, 12));
   for (double c : classes) {
     if (c != static_cast<int>(c)) {

@@ -7,10 +7,10 @@
 
 #include <fmt/format.h>
 
-#include "engine/util/input_error.hpp"
+#include "engine/config/uncertain_inputs.hpp"
 #include "engine/toml/limits.hpp"
 #include "engine/toml/reader.hpp"
-#include "engine/config/uncertain_inputs.hpp"
+#include "engine/util/input_error.hpp"
 
 namespace servolife {
 

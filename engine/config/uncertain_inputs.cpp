@@ -5,10 +5,10 @@
 
 #include <fmt/format.h>
 
-#include "engine/config/monte_carlo.hpp"
 #include "engine/config/derived_params.hpp"
-#include "engine/util/input_error.hpp"
+#include "engine/config/monte_carlo.hpp"
 #include "engine/toml/limits.hpp"
+#include "engine/util/input_error.hpp"
 #include "engine/util/units.hpp"
 
 namespace servolife {
@@ -159,7 +159,7 @@ std::vector<UncertainInput> resolve_uncertain_inputs(const std::vector<Uncertain
       }
       throw InputError(fmt::format(
           "{}: key 'uncertainty.parameter.path': {} is not an input that can be uncertain{}; "
-          "see the README's list of uncertain inputs",
+          "see docs/config-reference.md, \"Uncertain inputs\"",
           p.where, quoted_text(p.path),
           best.empty() ? "" : fmt::format(" (did you mean \"{}\"?)", best)));
     }

@@ -20,23 +20,23 @@ ValveParams read_valve(const TableReader& t) {
   ValveParams v{};
   const TableReader tm = t.table("torque_motor");
   const TableReader tm_dyn = tm.not_in_life_model(step_only);
-  v.Kt = tm.number("Kt", "N·m/A", R::open_closed(0.0, 1e3));        // 2.122
-  v.Km = tm.number("Km", "N·m/rad", R::closed(0.0, 1e6));           // 15
-  v.Ka = tm.number("Ka", "N·m/rad", R::open_closed(0.0, 1e6));      // 40
-  v.Ja = tm_dyn.number("Ja", "kg·m²", R::closed(1e-12, 1.0));       // 4e-7
-  v.Ba = tm_dyn.number("Ba", "N·m·s/rad", R::closed(0.0, 1e3));     // 2.5e-3
-  v.r = tm.number("r", "m", R::open_closed(0.0, 1.0));              // 0.012
+  v.Kt = tm.number("Kt", "N·m/A", R::open_closed(0.0, 1e3));     // 2.122
+  v.Km = tm.number("Km", "N·m/rad", R::closed(0.0, 1e6));        // 15
+  v.Ka = tm.number("Ka", "N·m/rad", R::open_closed(0.0, 1e6));   // 40
+  v.Ja = tm_dyn.number("Ja", "kg·m²", R::closed(1e-12, 1.0));    // 4e-7
+  v.Ba = tm_dyn.number("Ba", "N·m·s/rad", R::closed(0.0, 1e3));  // 2.5e-3
+  v.r = tm.number("r", "m", R::open_closed(0.0, 1.0));           // 0.012
 
   const TableReader amp = t.table("jet_amplifier");
   v.kp = amp.number("kp", "Pa/m", R::open_closed(0.0, 1e14));  // 6e10
 
   const TableReader sp = t.table("spool");
   const TableReader sp_dyn = sp.not_in_life_model(step_only);
-  v.Av = sp.number("Av", "m²", R::open_closed(0.0, 1.0));             // 4.5e-5
-  v.Af = sp.number("Af", "m²", R::open_closed(0.0, 1.0));             // 6.99e-6
-  v.mv = sp_dyn.number("mv", "kg", R::closed(1e-6, 1e3));             // 0.012
-  v.Bv = sp_dyn.number("Bv", "N·s/m", R::closed(0.0, 1e7));           // 60
-  v.Kh = sp.number("Kh", "N/m", R::closed(0.0, 1e10));                // 2e5
+  v.Av = sp.number("Av", "m²", R::open_closed(0.0, 1.0));    // 4.5e-5
+  v.Af = sp.number("Af", "m²", R::open_closed(0.0, 1.0));    // 6.99e-6
+  v.mv = sp_dyn.number("mv", "kg", R::closed(1e-6, 1e3));    // 0.012
+  v.Bv = sp_dyn.number("Bv", "N·s/m", R::closed(0.0, 1e7));  // 60
+  v.Kh = sp.number("Kh", "N/m", R::closed(0.0, 1e10));       // 2e5
   v.Ff1 = sp.not_in_life_model(
                 "the clamping model sets Ff1 of every class (Eqs. 47-48); valve.spool.Ff1 is the "
                 "clean-oil friction of the step commands")

@@ -1,5 +1,5 @@
-#include "engine/deterministic/command_inputs.hpp"
 #include "engine/deterministic/figures.hpp"
+#include "engine/deterministic/command_inputs.hpp"
 
 #include <algorithm>
 #include <map>
@@ -7,9 +7,9 @@
 #include <fmt/format.h>
 
 #include "distributions/cleanliness.hpp"
+#include "engine/deterministic/model_guard.hpp"
 #include "engine/util/input_error.hpp"
 #include "engine/util/json.hpp"
-#include "engine/deterministic/model_guard.hpp"
 #include "engine/util/units.hpp"
 
 namespace servolife {

@@ -6,8 +6,8 @@
 
 #include <fmt/format.h>
 
-#include "engine/util/input_error.hpp"
 #include "engine/toml/reader.hpp"
+#include "engine/util/input_error.hpp"
 
 namespace servolife {
 

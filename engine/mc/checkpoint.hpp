@@ -16,8 +16,8 @@
 #include <string_view>
 #include <vector>
 
-#include "engine/util/byte_io.hpp"
 #include "engine/mc/pipeline.hpp"
+#include "engine/util/byte_io.hpp"
 
 namespace servolife {
 

@@ -18,11 +18,11 @@
 #include <fmt/format.h>
 
 #include "engine/mc/batch_pipeline.hpp"
-#include "engine/util/byte_io.hpp"
 #include "engine/mc/checkpoint.hpp"
-#include "engine/util/mpi_session.hpp"
 #include "engine/mc/run_sink.hpp"
 #include "engine/mc/sample_error.hpp"
+#include "engine/util/byte_io.hpp"
+#include "engine/util/mpi_session.hpp"
 
 namespace servolife {
 

@@ -15,8 +15,8 @@
 //
 // Any command distributes its runs by calling run_samples_distributed instead of
 // run_samples. Without MPI (or with one rank) it is run_samples.
-#include "engine/util/mpi_rank.hpp"
 #include "engine/mc/pipeline.hpp"
+#include "engine/util/mpi_rank.hpp"
 
 namespace servolife {
 

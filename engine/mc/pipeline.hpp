@@ -21,11 +21,11 @@
 #include <typeinfo>
 #include <vector>
 
-#include "engine/stats/accumulator.hpp"
-#include "engine/util/progress.hpp"
-#include "engine/stats/life_statistics.hpp"
 #include "engine/mc/sampling_plan.hpp"
 #include "engine/mc/stopping.hpp"
+#include "engine/stats/accumulator.hpp"
+#include "engine/stats/life_statistics.hpp"
+#include "engine/util/progress.hpp"
 
 namespace servolife {
 

@@ -10,10 +10,10 @@
 #include <boost/math/distributions/weibull.hpp>
 #include <boost/math/statistics/bivariate_statistics.hpp>
 
-#include "engine/deterministic/figures.hpp"
-#include "engine/util/input_error.hpp"
 #include "engine/config/model_setup.hpp"
+#include "engine/deterministic/figures.hpp"
 #include "engine/report/svg_plot.hpp"
+#include "engine/util/input_error.hpp"
 
 namespace servolife {
 

@@ -4,8 +4,8 @@
 
 #include "engine/report/charts.hpp"
 #include "engine/report/studies.hpp"
-#include "engine/report/tables.hpp"
 #include "engine/report/svg_plot.hpp"
+#include "engine/report/tables.hpp"
 
 namespace servolife {
 

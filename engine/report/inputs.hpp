@@ -36,7 +36,7 @@ struct ReportInputs {
 
 // Read DIR. InputError naming the file and what is wrong when summary.json is missing, not
 // JSON, or lacks a field every report needs (sample count, life mean, the B-life objects,
-// reliability, modes); every field that may be null (README "summary.json") is optional.
+// reliability, modes); every field that may be null (docs/running.md "summary.json") is optional.
 ReportInputs load_report_inputs(const std::filesystem::path& dir, std::string generated);
 
 // A JSON document the report reads (summary.json, a study's JSON): InputError naming `file`

@@ -7,10 +7,10 @@
 
 #include <fmt/format.h>
 
-#include "engine/util/input_error.hpp"
-#include "engine/util/output.hpp"
 #include "engine/report/inputs.hpp"
 #include "engine/report/svg_plot.hpp"
+#include "engine/util/input_error.hpp"
+#include "engine/util/output.hpp"
 
 namespace servolife {
 

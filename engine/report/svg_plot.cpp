@@ -13,8 +13,8 @@ namespace servolife::svg {
 
 namespace {
 
-using detail::ScaledAxis;
 using detail::scale_axis;
+using detail::ScaledAxis;
 using detail::usable;
 
 constexpr const char* kFont =

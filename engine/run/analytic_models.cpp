@@ -8,10 +8,10 @@
 
 #include <fmt/format.h>
 
-#include "engine/util/input_error.hpp"
 #include "engine/mc/random_streams.hpp"
-#include "engine/util/sha256.hpp"
 #include "engine/toml/reader.hpp"
+#include "engine/util/input_error.hpp"
+#include "engine/util/sha256.hpp"
 
 namespace servolife {
 

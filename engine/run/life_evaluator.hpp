@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "engine/config/uncertain_inputs.hpp"
 #include "engine/mc/pipeline.hpp"
 #include "engine/mc/sample_error.hpp"
-#include "engine/config/uncertain_inputs.hpp"
 
 namespace servolife {
 

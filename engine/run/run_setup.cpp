@@ -4,9 +4,9 @@
 
 #include <fmt/format.h>
 
-#include "engine/util/input_error.hpp"
 #include "engine/config/model_setup.hpp"
 #include "engine/mc/mpi_run.hpp"
+#include "engine/util/input_error.hpp"
 #include "engine/util/version.hpp"
 
 namespace servolife {

@@ -5,9 +5,9 @@
 #include <string>
 
 #include "engine/config/config.hpp"
-#include "engine/run/life_evaluator.hpp"
 #include "engine/mc/pipeline.hpp"
 #include "engine/mc/sampling_plan.hpp"
+#include "engine/run/life_evaluator.hpp"
 #include "engine/run/summary.hpp"
 
 namespace servolife {

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/util/output.hpp"
 #include "engine/run/run_setup.hpp"
+#include "engine/util/output.hpp"
 #include "engine/util/sha256.hpp"
 
 namespace servolife {

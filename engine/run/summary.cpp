@@ -258,7 +258,7 @@ LifeAnalysis analyze_lives(const RunResult& r, const LifeStatistics& s) {
   RightCensoredLives lives = make_lives(
       std::vector<double>(acc.failure_lives().begin(), acc.failure_lives().end()), censored);
   // Memory: the grouped lives are the only per-life copy; the Kaplan-Meier keeps just the
-  // reported steps and the fits take the lives over (README "Memory bound").
+  // reported steps and the fits take the lives over (docs/performance.md "Memory bound").
   a.kaplan_meier = kaplan_meier(lives, s.confidence, kKaplanMeierPoints);
   const bool zero_first = !lives.failures.empty() && lives.failures.front().time == 0.0;
   a.histogram = life_histogram(std::span(lives.failures).subspan(zero_first ? 1 : 0));

@@ -1,5 +1,5 @@
 #pragma once
-// The result documents of a Monte-Carlo run: summary.json (schema in the README) and the
+// The result documents of a Monte-Carlo run: summary.json (schema in docs/running.md) and the
 // readable summary printed on stdout.
 #include <chrono>
 #include <cstdint>
@@ -9,11 +9,11 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/config/config.hpp"
+#include "engine/config/uncertain_inputs.hpp"
+#include "engine/mc/pipeline.hpp"
 #include "engine/stats/kaplan_meier.hpp"
 #include "engine/stats/life_fit.hpp"
-#include "engine/mc/pipeline.hpp"
 #include "engine/stats/life_statistics.hpp"
-#include "engine/config/uncertain_inputs.hpp"
 
 namespace servolife {
 

@@ -111,7 +111,7 @@ void Accumulator::merge_batch(const BatchSummary& summary) {
     const std::size_t needed = lives_.size() + summary.lives.size();
     if (needed > settings_.exact_storage_cap) {
       // Before inserting: the store never holds (nor grows for) more than the cap (peak memory:
-      // README "Memory bound", tests/test_resource_bounds.cpp).
+      // docs/performance.md "Memory bound", tests/test_resource_bounds.cpp).
       drop_exact();
       return;
     }

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "engine/run/summary.hpp"
 #include "engine/config/uncertain_inputs.hpp"
+#include "engine/run/summary.hpp"
 #include "engine/util/version.hpp"
 
 namespace servolife {

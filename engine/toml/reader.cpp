@@ -8,8 +8,8 @@
 
 #include <fmt/format.h>
 
-#include "engine/util/input_error.hpp"
 #include "engine/toml/limits.hpp"
+#include "engine/util/input_error.hpp"
 
 namespace servolife {
 
@@ -607,9 +607,8 @@ KeyUse life_model_use(const TomlDocument& doc, std::string_view path) {
     choices += (choices.empty() ? "" : ", ") + text;
   }
   if (choices.empty()) {
-    return {KeyUse::Kind::not_read,
-            fmt::format("no reader of [{}] asks for '{}'", table.empty() ? "top level" : table,
-                        leaf)};
+    return {KeyUse::Kind::not_read, fmt::format("no reader of [{}] asks for '{}'",
+                                                table.empty() ? "top level" : table, leaf)};
   }
   return {KeyUse::Kind::not_read, fmt::format("{} reads no '{}'", choices, leaf)};
 }

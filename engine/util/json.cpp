@@ -6,7 +6,6 @@
 
 #include <fmt/format.h>
 
-
 namespace servolife {
 
 nlohmann::json number_or_null(double x) {
@@ -74,6 +73,5 @@ std::string csv_table(const std::vector<std::string>& header,
   }
   return out;
 }
-
 
 }  // namespace servolife

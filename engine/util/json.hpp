@@ -8,7 +8,6 @@
 
 #include <nlohmann/json.hpp>
 
-
 namespace servolife {
 
 // A number, or null when it is not finite (JSON has no inf/NaN) or absent.
@@ -25,6 +24,5 @@ std::string checked_dump(const nlohmann::json& j, std::string_view document, int
 // CSV with a header row; all columns have the same length. Numbers in %.10g.
 std::string csv_table(const std::vector<std::string>& header,
                       const std::vector<const std::vector<double>*>& columns);
-
 
 }  // namespace servolife

@@ -11,8 +11,8 @@
 #include <string>
 #include <string_view>
 
-#include "engine/util/byte_io.hpp"
 #include "engine/mc/checkpoint.hpp"
+#include "engine/util/byte_io.hpp"
 #include "engine/util/sha256.hpp"
 
 namespace {

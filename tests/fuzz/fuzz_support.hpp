@@ -7,12 +7,12 @@
 #include <exception>
 #include <string>
 
-#include "engine/util/input_error.hpp"
 #include "engine/report/charts.hpp"
 #include "engine/report/html.hpp"
 #include "engine/report/inputs.hpp"
 #include "engine/report/markdown.hpp"
 #include "engine/report/studies.hpp"
+#include "engine/util/input_error.hpp"
 
 namespace servolife::fuzz {
 
