@@ -7,7 +7,7 @@ namespace servolife {
 
 struct RosinRammler {
   // dbar: the characteristic size, at which Y = e^-1 (not a mean; the config key is
-  // erosion.particles.mean_diameter_um) [m] (paper: 44 µm)
+  // erosion.particles.characteristic_diameter_um) [m] (paper: 44 µm)
   double characteristic_diameter;
   double spread;  // n [-] (paper: 1.52)
 };

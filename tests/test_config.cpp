@@ -39,6 +39,30 @@ TEST_CASE("unknown key is an error naming line and a suggestion", "[config]") {
   CHECK_THAT(msg, Catch::Contains("valve.torque_motor.Ja"));  // missing required key
 }
 
+// A renamed key (engine/config/renamed_keys.hpp) is an error naming the new key, its line and
+// why: as a config key (the new one is then missing) and as an uncertain input's path.
+TEST_CASE("a renamed config key is an error naming the new key", "[config]") {
+  const std::string old_key = error_of(
+      replace(baseline_text(), "characteristic_diameter_um = 44.0", "mean_diameter_um = 44.0"));
+  CHECK_THAT(old_key, Catch::Contains("bad.toml:"));
+  CHECK_THAT(old_key, Catch::Contains("erosion.particles.characteristic_diameter_um"));
+  CHECK_THAT(old_key, Catch::Contains("found 'mean_diameter_um' at bad.toml:"));
+  CHECK_THAT(old_key, Catch::Contains("it was renamed 'characteristic_diameter_um'"));
+  CHECK_THAT(old_key, Catch::Contains("not a mean"));
+  // Both keys: the new one is read, the old one is an unknown key that says it was renamed.
+  const std::string both =
+      error_of(replace(baseline_text(), "characteristic_diameter_um = 44.0",
+                       "characteristic_diameter_um = 44.0\nmean_diameter_um = 44.0"));
+  CHECK_THAT(both, Catch::Contains("unknown key 'erosion.particles.mean_diameter_um': it was "
+                                   "renamed 'erosion.particles.characteristic_diameter_um'"));
+  const std::string uncertain =
+      error_of(baseline_text() +
+               "\n[[uncertainty.parameter]]\npath = \"erosion.particles.mean_diameter_um\"\n"
+               "dist = \"uniform\"\nlower = 40.0\nupper = 50.0\n");
+  CHECK_THAT(uncertain, Catch::Contains("\"erosion.particles.mean_diameter_um\" was renamed "
+                                        "\"erosion.particles.characteristic_diameter_um\""));
+}
+
 TEST_CASE("misspelt extra key gets did-you-mean", "[config]") {
   const std::string msg =
       error_of(replace(baseline_text(), "Ja = 4.0e-7", "Ja = 4.0e-7\nJb = 1.0"));

@@ -373,8 +373,8 @@ TEST_CASE("bad [erosion] values are rejected naming the key", "[erosion][config]
           Catch::Contains("not a size of the GJB420B table"));
   CHECK_THAT(error_of(replace(base, "max_rebounds = 3", "max_rebounds = 2.5")),
              Catch::Contains("erosion.max_rebounds") && Catch::Contains("expected an integer"));
-  CHECK_THAT(error_of(replace(base, "mean_diameter_um = 44.0", "mean_diameter_um = 0.0")),
-             Catch::Contains("erosion.particles.mean_diameter_um"));
+  CHECK_THAT(error_of(replace(base, "characteristic_diameter_um = 44.0", "characteristic_diameter_um = 0.0")),
+             Catch::Contains("erosion.particles.characteristic_diameter_um"));
 }
 
 TEST_CASE("bad [pilot_gain] values are rejected naming the key", "[erosion][config]") {

@@ -19,6 +19,7 @@ target_sources(servolife_engine PRIVATE
   monte_carlo.hpp
   override.cpp
   override.hpp
+  renamed_keys.hpp
   uncertain_inputs.cpp
   uncertain_inputs.hpp
   valve.cpp)

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "engine/config/derived_params.hpp"
+#include "engine/config/renamed_keys.hpp"
 #include "engine/config/uncertain_inputs.hpp"
 #include "engine/toml/limits.hpp"
 #include "engine/toml/reader.hpp"
@@ -83,6 +84,9 @@ void require_life_model_reads(const Config& c, std::string_view path, std::strin
 }
 
 Config read_config_document(const std::shared_ptr<TomlDocument>& doc) {
+  for (const RenamedKey& r : renamed_keys()) {
+    doc->renamed[std::string(r.old_path)] = {std::string(r.new_path), std::string(r.why)};
+  }
   const TableReader root(doc);
   Config c;
   c.source = doc->file;

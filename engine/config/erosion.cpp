@@ -1,6 +1,6 @@
 // Reading of [erosion] (with [erosion.jet], [erosion.geometry], [erosion.particles]) and
 // [pilot_gain] (with [pilot_gain.eq32], [pilot_gain.curve]). Keys carry their unit in the
-// name when it is not SI (boss_width_mm, mean_diameter_um, inlet_pressure_MPa, ..._deg);
+// name when it is not SI (boss_width_mm, characteristic_diameter_um, inlet_pressure_MPa, ..._deg);
 // converted to SI here.
 #include "engine/config/erosion.hpp"
 
@@ -56,7 +56,7 @@ void read_geometry(const TableReader& g, const TableReader& boss_view, ErosionPa
 
 void read_particles(const TableReader& t, ErosionParams& p) {
   const auto pos = Range::positive();
-  p.size.characteristic_diameter = t.number("mean_diameter_um", "µm", pos) * kUm;
+  p.size.characteristic_diameter = t.number("characteristic_diameter_um", "µm", pos) * kUm;
   p.size.spread = t.number("spread", "-", Range::open(0.0, 20.0));
   // A solid's density (silica 2650, steel 7800): 1-1e5 kg/m³ keeps the impaction terms finite.
   p.particle_density = t.number("density", "kg/m³", Range::closed(1.0, 1e5));

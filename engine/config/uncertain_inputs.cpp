@@ -7,6 +7,7 @@
 
 #include "engine/config/derived_params.hpp"
 #include "engine/config/monte_carlo.hpp"
+#include "engine/config/renamed_keys.hpp"
 #include "engine/toml/limits.hpp"
 #include "engine/util/input_error.hpp"
 #include "engine/util/units.hpp"
@@ -77,7 +78,7 @@ std::vector<InputDefinition> make_definitions() {
       // Erosion ([erosion])
       {"erosion.C", "(kg/kg)/(m/s)^b", Range::positive(), G::erosion_scale,
        [](SampleModel& m, double v) { m.degradation.erosion.C = v; }},
-      {"erosion.particles.mean_diameter_um", "µm", Range::positive(), G::erosion_size,
+      {"erosion.particles.characteristic_diameter_um", "µm", Range::positive(), G::erosion_size,
        [](SampleModel& m, double v) {
          m.degradation.erosion.size.characteristic_diameter = v * kUm;
        }},
@@ -147,6 +148,11 @@ std::vector<UncertainInput> resolve_uncertain_inputs(const std::vector<Uncertain
   for (const UncertainParameter& p : list) {
     const InputDefinition* def = find_input(p.path);
     if (def == nullptr) {
+      for (const RenamedKey& r : renamed_keys()) {
+        if (p.path != r.old_path) continue;
+        throw InputError(fmt::format("{}: key 'uncertainty.parameter.path': {} was renamed \"{}\" ({})",
+                                     p.where, quoted_text(p.path), r.new_path, r.why));
+      }
       std::string best;
       std::size_t best_d = 6;
       for (const auto& d : input_definitions()) {

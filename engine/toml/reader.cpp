@@ -274,6 +274,16 @@ void TableReader::fail(std::string_view key, std::string_view message) const {
 // by one inserted or deleted character or by case (one substitution turns Kt into Km, which
 // is a real key that may simply not be read yet).
 std::string TableReader::misspelling_hint(std::string_view key) const {
+  for (const auto& [old_path, to] : doc_->renamed) {
+    const auto dot = old_path.rfind('.');
+    const std::string_view leaf = std::string_view(old_path).substr(dot + 1);
+    const toml::node* found = table_->get(leaf);
+    if (to.first == path(key) && dot != std::string::npos && found != nullptr &&
+        old_path.substr(0, dot) == prefix_) {
+      return fmt::format("; found '{}' at {}:{}: it was renamed '{}' ({})", leaf, doc_->file,
+                         found->source().begin.line, key, to.second);
+    }
+  }
   const auto fold = [](std::string_view s) {
     std::string out(s);
     for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -571,7 +581,11 @@ void check_table(const TomlDocument& doc, const toml::table& table, const std::s
       const auto& b = v.source().begin;
       std::string msg =
           fmt::format("{}:{}:{}: unknown key '{}'", doc.file, b.line, b.column, bounded_text(full));
-      if (!best.empty()) msg += fmt::format(" (did you mean '{}'?)", best);
+      if (const auto r = doc.renamed.find(full); r != doc.renamed.end()) {
+        msg += fmt::format(": it was renamed '{}' ({})", r->second.first, r->second.second);
+      } else if (!best.empty()) {
+        msg += fmt::format(" (did you mean '{}'?)", best);
+      }
       throw InputError(msg);
     }
     if (const auto* t = v.as_table()) {

@@ -77,6 +77,8 @@ struct TomlDocument {
   // The model choices: every string key read with a fixed set of values (a trajectory kind, a
   // gain model), path -> `path = "value" (file:line)`.
   std::map<std::string, std::string> choices;
+  // Renamed keys: old full path -> {new full path, why}; an old key is an error naming the new.
+  std::map<std::string, std::pair<std::string, std::string>> renamed;
 };
 
 // Whether the life model, as configured, reads the key at `path` (dotted, with array indices).
