@@ -35,7 +35,35 @@ struct RunOptions : StudyOptions {
   std::uint64_t checkpoint_every = 0;
   std::string resume;
   bool force = false;
+  std::optional<std::vector<double>> at;       // flights
+  std::optional<std::vector<double>> b_lives;  // percent
+  std::optional<double> one_sided;
 };
+
+// The questions asked of the run: the options, else [monte_carlo]'s keys. --at beyond the
+// horizon is refused before the run (the samples are censored there).
+LifeQuestions life_questions(const RunOptions& o, const MonteCarloSettings& mc, double horizon) {
+  LifeQuestions q;
+  q.at_flights = o.at ? *o.at : mc.at_flights;
+  if (o.at) {
+    for (double n : *o.at) {
+      if (n > horizon) {
+        throw InputError(fmt::format(
+            "--at {}: {} flights is beyond the run's horizon {} flights "
+            "(life.trajectory.horizon_flights), where the samples are censored and R(N) is not "
+            "estimable by counting; allowed: 0 to {}",
+            fmt::join(*o.at, ","), n, horizon, horizon));
+      }
+    }
+  }
+  for (double pct : o.b_lives ? *o.b_lives : mc.b_lives_percent) q.b_levels.push_back(pct / 100.0);
+  if (o.one_sided) {
+    q.one_sided = o.one_sided;
+  } else if (mc.one_sided_confidence > 0.0) {
+    q.one_sided = mc.one_sided_confidence;
+  }
+  return q;
+}
 
 // --resume DIR: the checkpoint, and the options it implies (config, seed, plan, N, output).
 std::optional<Checkpoint> apply_resume(RunOptions& o) {
@@ -111,6 +139,7 @@ void run_monte_carlo(RunOptions o) {
   if (o.samples_csv && o.out.empty()) throw InputError("--samples-csv needs --out DIR");
   if (root) check_output_dir(o.out);
   PreparedRun run = prepare_run(c, {o.samples, o.seed, o.threads, o.plan});
+  const LifeQuestions questions = life_questions(o, run.mc, run.settings.horizon);
   const RunIdentity identity =
       run_identity(run.meta.plan, run.meta.requested_samples, run.settings);
   if (ck) {
@@ -157,7 +186,7 @@ void run_monte_carlo(RunOptions o) {
   TerminalProgress progress(stderr, o.progress);
   const RunResult result = execute_run_distributed(run, &progress);
   const bool interrupted = result.stop_reason == StopReason::interrupted;
-  const LifeStatistics stats = run_statistics(result, run.mc.confidence);
+  const LifeStatistics stats = run_statistics(result, run.mc.confidence, questions);
   const LifeAnalysis life = analyze_lives(result, stats);
   nlohmann::json summary = summary_json(run.meta, run.inputs, result, stats, life);
   summary["interrupted"] = interrupted;
@@ -211,6 +240,32 @@ void register_run_command(CLI::App& app) {
   cmd->add_flag("--force", o->force,
                 "Into a --out DIR holding another run's files: remove them first (only the "
                 "files DIR/manifest.json lists); without it such a run is refused");
+  add_number_list_option(
+      cmd, "--at", [o](std::vector<double> v) { o->at = std::move(v); }, 0.0, 1e12,
+      "0 to the horizon (flights)", "flights",
+      "R(N) with its bounds at these flights, comma-separated (summary.json \"at\")",
+      "monte_carlo.at_flights");
+  add_number_list_option(
+      cmd, "--b-lives",
+      [o](std::vector<double> v) {
+        for (double p : v) {
+          if (!(p > 0.0 && p < 100.0)) {
+            throw InputError(
+                fmt::format("--b-lives {}: {} is out of range; allowed: 0 < p < 100 "
+                            "(percent)",
+                            fmt::join(v, ","), p));
+          }
+        }
+        o->b_lives = std::move(v);
+      },
+      0.0, 100.0, "0 < p < 100 (percent)", "%",
+      "B_p at these p (percent), comma-separated, besides B1, B10, B50 (summary.json "
+      "\"b_lives\")",
+      "monte_carlo.b_lives_percent");
+  add_number_option(
+      cmd, "--one-sided", [o](double v) { o->one_sided = v; }, 0.5, 1.0, true, "0.5 < level < 1",
+      "-", "Also a one-sided lower bound at this level on every B-life and on R at --at",
+      "monte_carlo.one_sided_confidence, else none");
   cmd->callback([o] { run_monte_carlo(*o); });
 }
 

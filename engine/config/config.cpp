@@ -98,7 +98,18 @@ Config read_config_document(const std::shared_ptr<TomlDocument>& doc) {
   c.clamping = read_clamping(root.table("clamping"));
   c.erosion = read_erosion(root.table("erosion"));
   c.gain = read_pilot_gain(root.table("pilot_gain"));
-  if (const auto mc = root.optional_table("monte_carlo")) c.monte_carlo = read_monte_carlo(*mc);
+  if (const auto mc = root.optional_table("monte_carlo")) {
+    c.monte_carlo = read_monte_carlo(*mc);
+    for (double n : c.monte_carlo.at_flights) {
+      if (n > c.life.trajectory.horizon) {
+        mc->fail("at_flights",
+                 fmt::format("{} flights is beyond life.trajectory.horizon_flights = {}, where "
+                             "the samples are censored (R(N) is not estimable by counting); "
+                             "allowed: 0 to {}",
+                             n, c.life.trajectory.horizon, c.life.trajectory.horizon));
+      }
+    }
+  }
   if (const auto u = root.optional_table("uncertainty")) c.uncertainty = read_uncertainty(*u);
   explain_contamination(*doc);
   c.derived = resolve_derived(c);

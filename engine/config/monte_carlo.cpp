@@ -28,6 +28,10 @@ MonteCarloSettings read_monte_carlo(const TableReader& t) {
   s.confidence = t.number_or("confidence", d.confidence, "-", Range::open(0.0, 1.0));
   s.exact_storage_cap = t.integer_or<std::uint64_t>("exact_storage_cap", d.exact_storage_cap,
                                                     Range::closed(0, 1e9), "lives");
+  // Statistics only: they change no sample (docs/running.md "summary.json": at, b_lives).
+  s.at_flights = t.numbers_or_empty("at_flights", "flights", Range::non_negative());
+  s.b_lives_percent = t.numbers_or_empty("b_lives_percent", "%", Range::open(0.0, 100.0));
+  s.one_sided_confidence = t.number_or("one_sided_confidence", 0.0, "-", Range::open(0.5, 1.0));
   if (const auto st = t.optional_table("stopping")) {
     s.stopping.target_rel_se_mean =
         st->number_or("target_rel_se_mean", 0.0, "-", Range::closed(0.0, 1.0));

@@ -27,6 +27,11 @@ struct MonteCarloSettings {
   std::uint32_t clamping_particles = 256;  // sampled clamping particle diameters per sample
   double confidence = 0.90;                // two-sided level of every reported interval [-]
   std::uint64_t exact_storage_cap = kDefaultExactStorageCap;  // lives kept exactly; a sketch beyond
+  // The user's questions (run --at, --b-lives, --one-sided override them): R(N) at these
+  // flights [flights], B_p at these p [percent], a one-sided level (0: none) [-].
+  std::vector<double> at_flights;
+  std::vector<double> b_lives_percent;
+  double one_sided_confidence = 0.0;
   StoppingSettings stopping;
 };
 

@@ -23,13 +23,64 @@ nlohmann::json optional_number(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 
+std::string one_sided_text(const LifeQuantile& q) {
+  if (!q.one_sided_level) return {};
+  return fmt::format("  one-sided {:g} %: >= {}", 100.0 * *q.one_sided_level,
+                     q.one_sided_lower ? fmt::format("{:.0f}", *q.one_sided_lower) : "0");
+}
+
 std::string quantile_text(const LifeQuantile& q) {
-  if (!q.value) return "beyond the horizon (censored)";
+  if (!q.value) return "beyond the horizon (censored)" + one_sided_text(q);
   return fmt::format("{:.0f}  [{}, {}]", *q.value, q.lower ? fmt::format("{:.0f}", *q.lower) : "0",
-                     q.upper ? fmt::format("{:.0f}", *q.upper) : "beyond horizon");
+                     q.upper ? fmt::format("{:.0f}", *q.upper) : "beyond horizon") +
+         one_sided_text(q);
+}
+
+// The user's chosen B-lives (those other than B1, B10, B50) and R at the mission times.
+std::string questions_text(const LifeStatistics& s) {
+  std::string out;
+  for (double p : s.b_levels_asked) {
+    if (std::abs(p - 0.01) < 1e-12 || std::abs(p - 0.10) < 1e-12 || std::abs(p - 0.50) < 1e-12) {
+      continue;
+    }
+    out += fmt::format("  {:<5} {}\n", fmt::format("B{:g}", 100.0 * p),
+                       quantile_text(b_life_at(s, p)));
+  }
+  if (s.at.empty()) return out;
+  out += "reliability at mission times (fraction of samples with life > N, Clopper-Pearson)\n";
+  for (const auto& p : s.at) {
+    if (!p.reliability) {
+      out += fmt::format("  R({:.0f}) not estimable: beyond the horizon {:.0f}\n", p.flights,
+                         s.horizon);
+      continue;
+    }
+    out += fmt::format("  R({:.0f}) = {:.4f}  [{:.4f}, {:.4f}]", p.flights, p.reliability->estimate,
+                       p.reliability->lower, p.reliability->upper);
+    if (s.one_sided && p.one_sided_lower) {
+      out += fmt::format("  one-sided {:g} %: >= {:.4f}", 100.0 * *s.one_sided, *p.one_sided_lower);
+    }
+    out += "\n";
+  }
+  return out;
 }
 
 constexpr std::size_t kKaplanMeierPoints = 500;
+
+// The rules named beside the distribution-free answers to the user's questions.
+constexpr const char* kQuantileRule =
+    "order statistic X_(k), k = ceil(n p); two-sided bounds X_(l), X_(u) from binomial ranks "
+    "(distribution-free)";
+constexpr const char* kOneSidedQuantileRule =
+    "order statistic X_(l), l the largest rank with P(Bin(n, p) < l) <= 1 - level "
+    "(distribution-free one-sided lower bound)";
+constexpr const char* kReliabilityRule =
+    "fraction of samples with life > N; two-sided Clopper-Pearson bounds";
+constexpr const char* kReliabilitySketchRule =
+    "fraction of samples with life > N, failure count bracketed by the quantile sketch; "
+    "two-sided Clopper-Pearson bounds, outward over the bracket";
+constexpr const char* kOneSidedReliabilityRule = "one-sided Clopper-Pearson lower bound";
+constexpr const char* kBeyondHorizonRule =
+    "not estimable: N beyond the horizon, where the samples are censored";
 
 nlohmann::json b_lives_json(const DistributionFit& f) {
   nlohmann::json out = nlohmann::json::array();
@@ -201,16 +252,64 @@ nlohmann::json failure_modes_json(const LifeStatistics& s) {
 }
 
 nlohmann::json quantile_json(const LifeQuantile& q) {
-  return {{"value", optional_number(q.value)},
-          {"lower", optional_number(q.lower)},
-          {"upper", optional_number(q.upper)},
-          {"censored", q.censored},
-          {"from_sketch", q.from_sketch}};
+  nlohmann::json j = {{"value", optional_number(q.value)},
+                      {"lower", optional_number(q.lower)},
+                      {"upper", optional_number(q.upper)},
+                      {"censored", q.censored},
+                      {"from_sketch", q.from_sketch}};
+  if (q.one_sided_level) {
+    j["one_sided"] = {{"level", *q.one_sided_level},
+                      {"lower", optional_number(q.one_sided_lower)},
+                      {"rule", kOneSidedQuantileRule}};
+  }
+  return j;
 }
 
-LifeStatistics run_statistics(const RunResult& r, double confidence) {
+static nlohmann::json chosen_b_lives_json(const LifeStatistics& s) {
+  nlohmann::json out = nlohmann::json::array();
+  for (double p : s.b_levels_asked) {
+    nlohmann::json j = quantile_json(b_life_at(s, p));
+    j["p"] = p;
+    j["percent"] = 100.0 * p;
+    j["rule"] = kQuantileRule;
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
+static nlohmann::json mission_json(const LifeStatistics& s) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& p : s.at) {
+    nlohmann::json j = {{"flights", p.flights}};
+    if (p.reliability) {
+      j["reliability"] = p.reliability->estimate;
+      j["lower"] = p.reliability->lower;
+      j["upper"] = p.reliability->upper;
+      j["rule"] = s.exact_quantiles ? kReliabilityRule : kReliabilitySketchRule;
+    } else {
+      j["reliability"] = j["lower"] = j["upper"] = nullptr;
+      j["rule"] = kBeyondHorizonRule;
+    }
+    if (s.one_sided) {
+      j["one_sided"] = {{"level", *s.one_sided},
+                        {"lower", optional_number(p.one_sided_lower)},
+                        {"rule", p.reliability ? kOneSidedReliabilityRule : kBeyondHorizonRule}};
+    }
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
+LifeStatistics run_statistics(const RunResult& r, double confidence, const LifeQuestions& q) {
   StatisticsSettings settings;
   settings.confidence = confidence;
+  for (double p : q.b_levels) {
+    const bool known = std::any_of(settings.b_levels.begin(), settings.b_levels.end(),
+                                   [p](double b) { return std::abs(b - p) < 1e-12; });
+    if (!known) settings.b_levels.push_back(p);
+  }
+  settings.mission_flights = q.at_flights;
+  settings.one_sided = q.one_sided;
   const Accumulator& acc = r.accumulator;
   double top = 0.0;
   if (acc.exact()) {
@@ -222,7 +321,9 @@ LifeStatistics run_statistics(const RunResult& r, double confidence) {
   top = std::min(top, acc.horizon());
   constexpr int kPoints = 41;
   for (int i = 0; i < kPoints; ++i) settings.reliability_grid.push_back(top * i / (kPoints - 1));
-  return compute_statistics(acc, settings);
+  LifeStatistics s = compute_statistics(acc, settings);
+  s.b_levels_asked = q.b_levels;
+  return s;
 }
 
 LifeAnalysis analyze_lives(const RunResult& r, const LifeStatistics& s) {
@@ -313,6 +414,9 @@ nlohmann::json summary_json(const RunMetadata& meta, const std::vector<Uncertain
     rel["upper"].push_back(p.reliability->upper);
   }
   j["reliability"] = rel;
+  if (!s.at.empty()) j["at"] = mission_json(s);
+  if (!s.b_levels_asked.empty()) j["b_lives"] = chosen_b_lives_json(s);
+  if (s.one_sided) j["one_sided_confidence"] = *s.one_sided;
   j["failure_modes"] = failure_modes_json(s);
   const double n = static_cast<double>(std::max<std::uint64_t>(s.samples, 1));
   j["censored_fraction"] = static_cast<double>(s.censored) / n;
@@ -366,6 +470,7 @@ std::string summary_text(const RunMetadata& meta, const std::vector<UncertainInp
   out += fmt::format("  B1    {}\n", quantile_text(b_life_at(s, 0.01)));
   out += fmt::format("  B10   {}\n", quantile_text(b_life_at(s, 0.10)));
   out += fmt::format("  B50   {}\n", quantile_text(b_life_at(s, 0.50)));
+  out += questions_text(s);
   out += statistics_source_text(s, r.accumulator.settings().exact_storage_cap);
   const double n = static_cast<double>(std::max<std::uint64_t>(s.samples, 1));
   out += fmt::format("failure modes: erosion {:.1f} %, clamping {:.1f} %, censored {:.1f} %\n",

@@ -3,6 +3,7 @@
 // readable summary printed on stdout.
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,9 +43,18 @@ struct RunMetadata {
 // ISO 8601 UTC, to the second ("2026-12-14T23:45:12Z"): summary.json's timing.finished_utc.
 std::string utc_timestamp(std::chrono::system_clock::time_point t);
 
+// The questions a user asks of a run (run --at, --b-lives, --one-sided, or [monte_carlo]
+// at_flights, b_lives_percent, one_sided_confidence): R at mission times, B_p at chosen p, a
+// one-sided lower bound beside the two-sided intervals.
+struct LifeQuestions {
+  std::vector<double> at_flights;   // flights, each within [0, horizon]
+  std::vector<double> b_levels;     // fractions in (0, 1)
+  std::optional<double> one_sided;  // level in (0.5, 1)
+};
+
 // Statistics with the reliability grid chosen from the data (0 to the largest failure life,
-// capped at the horizon).
-LifeStatistics run_statistics(const RunResult& r, double confidence);
+// capped at the horizon), B1, B10, B50 and the questions' levels.
+LifeStatistics run_statistics(const RunResult& r, double confidence, const LifeQuestions& q = {});
 
 // A B-life as JSON: {value, lower, upper, censored}, null where absent (summary.json's form).
 nlohmann::json quantile_json(const LifeQuantile& q);

@@ -190,7 +190,39 @@ ProportionInterval reliability_interval(std::uint64_t n, const ReliabilityPoint&
   return {1.0 - rp.failures / static_cast<double>(n), 1.0 - hi.upper, 1.0 - lo.lower};
 }
 
+ReliabilityPoint reliability_point(const Accumulator& acc, const std::vector<double>& sorted,
+                                   double N, const LifeStatistics& st) {
+  ReliabilityPoint rp;
+  rp.flights = N;
+  if (acc.exact()) {
+    rp.failures_lower = rp.failures_upper = static_cast<std::uint64_t>(
+        std::upper_bound(sorted.begin(), sorted.end(), N) - sorted.begin());
+    rp.failures = static_cast<double>(rp.failures_lower);
+  } else {
+    const QuantileSketch::RankBracket b = acc.sketch().rank_of(N);
+    rp.failures = b.estimate;
+    rp.failures_lower = b.lower;
+    rp.failures_upper = b.upper;
+  }
+  // Censoring is only at H: below it every sample's state at N is known.
+  if (N <= st.horizon && st.samples > 0) {
+    rp.reliability = reliability_interval(st.samples, rp, st.confidence);
+    if (st.one_sided) {
+      rp.one_sided_lower =
+          reliability_interval(st.samples, rp, two_sided_equivalent(*st.one_sided)).lower;
+    }
+  }
+  return rp;
+}
+
 }  // namespace
+
+double two_sided_equivalent(double one_sided) {
+  if (!(one_sided > 0.5 && one_sided < 1.0)) {
+    throw std::invalid_argument("one-sided level must be in (0.5, 1)");
+  }
+  return 2.0 * one_sided - 1.0;
+}
 
 LifeStatistics compute_statistics(const Accumulator& acc, const StatisticsSettings& settings) {
   check_level(settings.confidence);
@@ -216,25 +248,20 @@ LifeStatistics compute_statistics(const Accumulator& acc, const StatisticsSettin
     sorted.assign(acc.failure_lives().begin(), acc.failure_lives().end());
     std::sort(sorted.begin(), sorted.end());
   }
-  for (double p : settings.b_levels) st.b_lives.push_back(life_quantile(acc, p, st.confidence));
-  for (double N : settings.reliability_grid) {
-    ReliabilityPoint rp;
-    rp.flights = N;
-    if (acc.exact()) {
-      rp.failures_lower = rp.failures_upper = static_cast<std::uint64_t>(
-          std::upper_bound(sorted.begin(), sorted.end(), N) - sorted.begin());
-      rp.failures = static_cast<double>(rp.failures_lower);
-    } else {
-      const QuantileSketch::RankBracket b = acc.sketch().rank_of(N);
-      rp.failures = b.estimate;
-      rp.failures_lower = b.lower;
-      rp.failures_upper = b.upper;
+  st.one_sided = settings.one_sided;
+  if (st.one_sided) two_sided_equivalent(*st.one_sided);  // checks the level
+  for (double p : settings.b_levels) {
+    LifeQuantile q = life_quantile(acc, p, st.confidence);
+    if (st.one_sided) {
+      q.one_sided_level = st.one_sided;
+      q.one_sided_lower = life_quantile(acc, p, two_sided_equivalent(*st.one_sided)).lower;
     }
-    if (N <= st.horizon && st.samples > 0) {
-      rp.reliability = reliability_interval(st.samples, rp, st.confidence);
-    }
-    st.reliability.push_back(rp);
+    st.b_lives.push_back(q);
   }
+  for (double N : settings.reliability_grid) {
+    st.reliability.push_back(reliability_point(acc, sorted, N, st));
+  }
+  for (double N : settings.mission_flights) st.at.push_back(reliability_point(acc, sorted, N, st));
   for (std::size_t i = 0; i < 2; ++i) {
     const auto mode = static_cast<FailureMode>(i);
     st.modes[i].mode = mode;

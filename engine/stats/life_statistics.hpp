@@ -44,6 +44,10 @@ struct LifeQuantile {
   bool upper_censored = false;  // the upper bound lies beyond the horizon
   OrderStatisticRanks ranks;
   bool from_sketch = false;  // values from the sketch (relative error < sketch width)
+  // With a one-sided level c (StatisticsSettings::one_sided): X_(l) with l the lower rank of the
+  // two-sided 2c - 1 interval, i.e. P(X_(l) > B_p) <= 1 - c. nullopt lower: only 0.
+  std::optional<double> one_sided_level;
+  std::optional<double> one_sided_lower;
   bool operator==(const LifeQuantile&) const = default;
 };
 
@@ -53,6 +57,9 @@ struct ReliabilityPoint {
   std::uint64_t failures_lower = 0;  // exact bracket of that count (equal when exact)
   std::uint64_t failures_upper = 0;
   std::optional<ProportionInterval> reliability;  // nullopt beyond the horizon
+  // With a one-sided level c: the one-sided Clopper-Pearson lower bound on R (nullopt beyond
+  // the horizon or without a one-sided level).
+  std::optional<double> one_sided_lower;
 };
 
 struct ModeShare {
@@ -65,7 +72,16 @@ struct StatisticsSettings {
   double confidence = 0.90;  // two-sided level of every interval
   std::vector<double> b_levels{0.01, 0.10, 0.50};
   std::vector<double> reliability_grid;  // flights
+  // The user's questions (docs/running.md "summary.json"): R(N) at these flights (beyond the
+  // horizon: not estimable, reliability nullopt), and a one-sided level c in (0.5, 1) adding
+  // one-sided lower bounds to every B-life and to R at mission_flights.
+  std::vector<double> mission_flights;
+  std::optional<double> one_sided;
 };
+
+// The two-sided level whose lower bound is the one-sided bound at level c: 2c - 1 (c in
+// (0.5, 1); std::invalid_argument otherwise).
+double two_sided_equivalent(double one_sided);
 
 struct LifeStatistics {
   std::uint64_t samples = 0;
@@ -83,6 +99,9 @@ struct LifeStatistics {
   double sketch_relative_width = 0.0;  // the sketch's stated accuracy (when !exact_quantiles)
   std::vector<LifeQuantile> b_lives;
   std::vector<ReliabilityPoint> reliability;
+  std::vector<ReliabilityPoint> at;    // at settings.mission_flights, in their order
+  std::vector<double> b_levels_asked;  // the levels the user chose (of b_lives), in their order
+  std::optional<double> one_sided;
   std::array<ModeShare, 2> modes{};  // erosion, clamping
 };
 

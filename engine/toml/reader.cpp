@@ -465,6 +465,15 @@ bool TableReader::boolean_or(std::string_view key, bool fallback) const {
   return has(key) ? boolean(key) : fallback;
 }
 
+std::vector<double> TableReader::numbers_or_empty(std::string_view key, std::string_view unit,
+                                                  Range range) const {
+  const RecordScope scope(*doc_);
+  if (scope.outer()) {
+    record(key, key_doc("array of numbers", unit, range.describe(), false, "[] (none)"));
+  }
+  return has(key) ? numbers(key, unit, range) : std::vector<double>{};
+}
+
 std::vector<double> TableReader::numbers(std::string_view key, std::string_view unit,
                                          Range range) const {
   const RecordScope scope(*doc_);

@@ -125,6 +125,9 @@ class TableReader {
   std::string text_or(std::string_view key, std::string_view fallback,
                       std::initializer_list<std::string_view> allowed = {}) const;
   bool boolean_or(std::string_view key, bool fallback) const;
+  // An optional array of numbers; absent: empty.
+  std::vector<double> numbers_or_empty(std::string_view key, std::string_view unit,
+                                       Range range = Range::any()) const;
 
   bool has(std::string_view key) const;
   bool is_text(std::string_view key) const;       // present and a string
