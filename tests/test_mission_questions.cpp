@@ -180,8 +180,9 @@ TEST_CASE("run --at --b-lives --one-sided on uq-baseline: summary.json and text"
           "[mission][cli]") {
   const auto dir = temp_path("mission");
   std::filesystem::remove_all(dir);
-  const Result r = run("run " + kUq + " --samples 600 --threads 2 --out " + dir.string() +
-                       " --samples-csv --at 0,3000,5000 --b-lives 0.1,1,5,10,50 --one-sided 0.95");
+  const Result r =
+      run("run " + kUq + " --samples 600 --threads 2 --out " + dir.string() +
+          " --samples-csv --report --at 0,3000,5000 --b-lives 0.1,1,5,10,50 --one-sided 0.95");
   REQUIRE(r.exit_code == 0);
   const json j = json::parse(read_file(dir / "summary.json"));
   const std::vector<double> lives = csv_lives(dir / "samples.csv");
@@ -231,6 +232,15 @@ TEST_CASE("run --at --b-lives --one-sided on uq-baseline: summary.json and text"
   CHECK(r.out.find("R(5000) = ") != std::string::npos);
   CHECK(r.out.find("B0.1 ") != std::string::npos);
   CHECK(r.out.find("one-sided 95 %: >= ") != std::string::npos);
+  // The report's table, in both writers.
+  for (const char* file : {"report.md", "report.html"}) {
+    const std::string report = read_file(dir / file);
+    CAPTURE(file);
+    CHECK(report.find("At mission times and chosen B-lives") != std::string::npos);
+    CHECK(report.find("R(5000 flights)") != std::string::npos);
+    CHECK(report.find("B0.1 life [flights]") != std::string::npos);
+    CHECK(report.find("one-sided 95 % lower") != std::string::npos);
+  }
   std::filesystem::remove_all(dir);
 }
 
@@ -243,6 +253,15 @@ TEST_CASE("without the questions summary.json has no at, b_lives or one_sided ke
   CHECK(!j.contains("b_lives"));
   CHECK(!j.contains("one_sided_confidence"));
   CHECK(!j["life"]["b10"].contains("one_sided"));
+  // `report DIR` renders a summary.json without them, without the table.
+  const auto dir = temp_path("mission-old");
+  std::filesystem::remove_all(dir);
+  REQUIRE(run("run " + kUq + " --samples 64 --threads 1 --out " + dir.string()).exit_code == 0);
+  REQUIRE(run("report " + dir.string()).exit_code == 0);
+  const std::string md = read_file(dir / "report.md");
+  CHECK(md.find("## Summary") != std::string::npos);
+  CHECK(md.find("At mission times") == std::string::npos);
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("the questions from [monte_carlo] keys, and their bad values", "[mission][cli]") {

@@ -167,6 +167,7 @@ std::string report_html(const ReportInputs& in, const std::vector<ReportFigure>&
   out += "<section id=\"summary\"><h2>Summary</h2>\n";
   out += cards_html(s);
   out += table_html(summary_table(s), false);
+  if (const ReportTable q = questions_table(s); !q.rows.empty()) out += table_html(q, true);
   out +=
       "<p class=\"note\">Lives in flights. B-lives are order statistics of the sampled lives "
       "with distribution-free bounds; a B-life beyond the horizon is censored.</p>\n";

@@ -102,6 +102,7 @@ std::string report_markdown(const ReportInputs& in, const std::vector<ReportFigu
       markdown_text(in.generated));
   out += table_markdown(summary_table(s), 2);
   out += "Lives in flights. B-lives are order statistics with distribution-free bounds.\n\n";
+  if (const ReportTable q = questions_table(s); !q.rows.empty()) out += table_markdown(q, 3);
   const auto fits = fit_tables(s);
   for (std::size_t i = 0; i < fits.size(); ++i) out += table_markdown(fits[i], i == 0 ? 2 : 3);
   out += "## Figures (in report.html)\n\n";

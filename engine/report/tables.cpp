@@ -119,6 +119,56 @@ ReportTable summary_table(const nlohmann::json& s) {
   return t;
 }
 
+ReportTable questions_table(const nlohmann::json& s) {
+  const int pct = static_cast<int>(std::lround(100 * json_number(s, "/confidence").value_or(0.9)));
+  const auto one_sided = json_number(s, "/one_sided_confidence");
+  ReportTable t{"questions", "At mission times and chosen B-lives", {}, {}, ""};
+  t.header = {"quantity", "estimate", fmt::format("{} % interval", pct)};
+  if (one_sided) t.header.push_back(fmt::format("one-sided {:g} % lower", 100.0 * *one_sided));
+  t.header.push_back("rule");
+  const auto one_sided_cell = [&](const nlohmann::json& e, bool flights) {
+    const auto lo = json_number(e, "/one_sided/lower");
+    if (!json_object(e, "/one_sided")) return std::string("—");
+    if (!lo) return std::string(flights ? "0" : "—");
+    return flights ? format_flights(lo) : format_general(lo, 4);
+  };
+  if (const auto* at = json_array(s, "/at")) {
+    for (const auto& e : *at) {
+      if (!e.is_object()) continue;
+      std::vector<std::string> row{
+          fmt::format("R({} flights)", format_flights(json_number(e, "/flights")))};
+      const auto r = json_number(e, "/reliability");
+      row.push_back(r ? format_general(r, 4) : "not estimable");
+      row.push_back(interval_general(json_number(e, "/lower"), json_number(e, "/upper")));
+      if (one_sided) row.push_back(one_sided_cell(e, false));
+      row.push_back(json_text(e, "/rule", ""));
+      t.rows.push_back(std::move(row));
+    }
+  }
+  if (const auto* b = json_array(s, "/b_lives")) {
+    for (const auto& e : *b) {
+      if (!e.is_object()) continue;
+      std::vector<std::string> row{
+          fmt::format("B{} life [flights]", format_general(json_number(e, "/percent"), 4))};
+      const auto v = json_number(e, "/value");
+      const bool censored = json_bool(e, "/censored", false);
+      row.push_back(v ? format_flights(v) : censored ? "beyond horizon" : "—");
+      row.push_back(v ? interval(json_number(e, "/lower"), json_number(e, "/upper"))
+                      : interval(json_number(e, "/lower"), {}));
+      if (one_sided) row.push_back(one_sided_cell(e, true));
+      row.push_back(json_text(e, "/rule", ""));
+      t.rows.push_back(std::move(row));
+    }
+  }
+  if (!t.rows.empty()) {
+    t.note =
+        "R(N): the fraction of samples with life > N; B_p: an order statistic. Both "
+        "distribution-free; a one-sided lower bound at level c is the lower end of the "
+        "two-sided 2c − 1 interval.";
+  }
+  return t;
+}
+
 std::vector<ReportTable> fit_tables(const nlohmann::json& s) {
   const auto* lf = json_object(s, "/life_fits");
   if (!lf) {

@@ -22,5 +22,8 @@ ReportTable summary_table(const nlohmann::json& summary);
 // life_fits: parameters with bounds, goodness of fit, B-lives with Fisher and LR bounds.
 std::vector<ReportTable> fit_tables(const nlohmann::json& summary);
 ReportTable inputs_table(const nlohmann::json& summary);
+// The user's questions (run --at, --b-lives, --one-sided): R(N) at the mission times and B_p at
+// the chosen p with their bounds; rows empty when summary.json has neither (older runs).
+ReportTable questions_table(const nlohmann::json& summary);
 
 }  // namespace servolife
