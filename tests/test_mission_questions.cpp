@@ -17,6 +17,8 @@
 
 #include "cli_support.hpp"
 #include "engine/stats/accumulator.hpp"
+#include "engine/stats/kaplan_meier.hpp"
+#include "engine/stats/life_fit.hpp"
 #include "engine/stats/life_statistics.hpp"
 
 using nlohmann::json;
@@ -229,6 +231,18 @@ TEST_CASE("run --at --b-lives --one-sided on uq-baseline: summary.json and text"
   CHECK(j["b_lives"][3]["value"] == j["life"]["b10"]["value"]);
   CHECK(j["b_lives"][3]["upper"] == j["life"]["b10"]["upper"]);
   CHECK(j["life"]["b50"]["one_sided"]["level"] == 0.95);
+  // The fits' B-lives carry their one-sided bounds (Fisher and LR) at the same level.
+  for (const char* family : {"weibull", "lognormal"}) {
+    const json& fit = j["life_fits"][family];
+    REQUIRE(fit["fitted"] == true);
+    REQUIRE(fit["b_lives"].size() == 5);  // B1, B10, B50 and the chosen 0.1 % and 5 %
+    for (const json& e : fit["b_lives"]) {
+      CHECK(e["one_sided"]["level"] == 0.95);
+      // One-sided 95 % is the two-sided 90 % interval's lower end.
+      CHECK(e["one_sided"]["fisher_lower"].get<double>() ==
+            Approx(e["fisher_lower"].get<double>()).epsilon(1e-12));
+    }
+  }
   CHECK(r.out.find("R(5000) = ") != std::string::npos);
   CHECK(r.out.find("B0.1 ") != std::string::npos);
   CHECK(r.out.find("one-sided 95 %: >= ") != std::string::npos);
@@ -325,4 +339,47 @@ TEST_CASE("run: bad --at, --b-lives, --one-sided values are errors naming option
     CHECK(!std::filesystem::exists(dir / "summary.json"));  // nothing written
   }
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("the fits' one-sided B-life bounds are the lower ends of the 2c - 1 intervals",
+          "[mission][fit]") {
+  // 400 Weibull(beta 1.5, eta 10000) lives by inverse CDF at (i - 0.5) / 400, 40 of them
+  // zero (an at-installation fraction of 10 %), 30 censored at 20000.
+  std::vector<double> failures(40, 0.0);
+  for (int i = 0; i < 330; ++i) {
+    failures.push_back(10000.0 * std::pow(-std::log1p(-(i + 0.5) / 400.0), 1.0 / 1.5));
+  }
+  const RightCensoredLives lives = make_lives(failures, {{20000.0, 30.0}});
+  FitSettings one;
+  one.confidence = 0.90;
+  one.b_levels = {0.05, 0.2, 0.5};
+  one.one_sided = 0.99;
+  FitSettings two = one;
+  two.confidence = 0.98;  // 2 * 0.99 - 1
+  two.one_sided.reset();
+  const LifeFitReport a = fit_lives(lives, one);
+  const LifeFitReport b = fit_lives(lives, two);
+  for (const auto* pair : {&a.weibull, &a.lognormal}) {
+    const DistributionFit& fa = *pair;
+    const DistributionFit& fb = pair == &a.weibull ? b.weibull : b.lognormal;
+    REQUIRE(fa.fitted);
+    for (std::size_t i = 0; i < fa.b_lives.size(); ++i) {
+      const BLifeEstimate& e = fa.b_lives[i];
+      CAPTURE(to_string(fa.family), e.p);
+      REQUIRE(e.one_sided_level);
+      CHECK(*e.one_sided_level == 0.99);
+      CHECK(e.one_sided_fisher_lower == Approx(fb.b_lives[i].fisher_lower).epsilon(1e-12));
+      CHECK(e.one_sided_fisher_rule == fb.b_lives[i].fisher_lower_rule);
+      REQUIRE(e.one_sided_lr_lower);
+      REQUIRE(fb.b_lives[i].lr_lower);
+      CHECK(*e.one_sided_lr_lower == Approx(*fb.b_lives[i].lr_lower).epsilon(1e-9));
+      // The two-sided values at 0.90 are unchanged by the one-sided request, and the 99 %
+      // one-sided bound lies below the 95 % one (the 90 % two-sided lower end).
+      CHECK(e.value == Approx(fb.b_lives[i].value).epsilon(1e-12));
+      CHECK(e.one_sided_fisher_lower <= e.fisher_lower);
+    }
+  }
+  // B5 lies below p0 = 10 %: every lower bound is 0 by the rule "zero".
+  CHECK(a.weibull.b_lives[0].one_sided_fisher_rule == FisherRule::zero);
+  CHECK(a.weibull.b_lives[0].one_sided_fisher_lower == 0.0);
 }

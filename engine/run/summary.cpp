@@ -78,6 +78,10 @@ constexpr const char* kReliabilityRule =
 constexpr const char* kReliabilitySketchRule =
     "fraction of samples with life > N, failure count bracketed by the quantile sketch; "
     "two-sided Clopper-Pearson bounds, outward over the bracket";
+constexpr const char* kOneSidedFitRule =
+    "the lower end of the two-sided interval at 2 level - 1: Fisher (Wald on ln B_p, the normal "
+    "quantile at level) and likelihood ratio (chi-squared(1) quantile at 2 level - 1); p0 by its "
+    "Clopper-Pearson limit at 2 level - 1";
 constexpr const char* kOneSidedReliabilityRule = "one-sided Clopper-Pearson lower bound";
 constexpr const char* kBeyondHorizonRule =
     "not estimable: N beyond the horizon, where the samples are censored";
@@ -93,6 +97,13 @@ nlohmann::json b_lives_json(const DistributionFit& f) {
                    {"fisher_upper_rule", to_string(e.fisher_upper_rule)},
                    {"lr_lower", optional_number(e.lr_lower)},
                    {"lr_upper", optional_number(e.lr_upper)}});
+    if (e.one_sided_level) {
+      out.back()["one_sided"] = {{"level", *e.one_sided_level},
+                                 {"fisher_lower", e.one_sided_fisher_lower},
+                                 {"fisher_lower_rule", to_string(e.one_sided_fisher_rule)},
+                                 {"lr_lower", optional_number(e.one_sided_lr_lower)},
+                                 {"rule", kOneSidedFitRule}};
+    }
   }
   return out;
 }
@@ -171,9 +182,15 @@ std::string fit_text(const DistributionFit& f) {
       n1, f.first.value, f.first.fisher_lower, f.first.fisher_upper, n2, f.second.value,
       f.second.fisher_lower, f.second.fisher_upper, f.aic, f.anderson_darling, f.ks_statistic);
   for (const auto& e : f.b_lives) {
-    out += fmt::format("    B{:<4g} {:.4g}  Fisher [{:.4g}, {:.4g}]  LR [{}, {}]\n", 100.0 * e.p,
+    out += fmt::format("    B{:<4g} {:.4g}  Fisher [{:.4g}, {:.4g}]  LR [{}, {}]", 100.0 * e.p,
                        e.value, e.fisher_lower, e.fisher_upper, bound_text(e.lr_lower),
                        bound_text(e.lr_upper));
+    if (e.one_sided_level) {
+      out +=
+          fmt::format("  one-sided {:g} %: Fisher >= {:.4g}, LR >= {}", 100.0 * *e.one_sided_level,
+                      e.one_sided_fisher_lower, bound_text(e.one_sided_lr_lower));
+    }
+    out += "\n";
   }
   return out;
 }
@@ -335,6 +352,7 @@ LifeAnalysis analyze_lives(const RunResult& r, const LifeStatistics& s) {
   settings.confidence = s.confidence;
   settings.b_levels.clear();
   for (const auto& q : s.b_lives) settings.b_levels.push_back(q.p);
+  settings.one_sided = s.one_sided;
   if (!acc.exact()) {
     const std::string why = fmt::format(
         "exact lives not stored (more than {} failures: the accumulator keeps only its sketch)",

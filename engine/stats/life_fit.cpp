@@ -523,9 +523,29 @@ DistributionFit fit_distribution(LifeFamily f, const RightCensoredLives& positiv
   fisher_parameters(f, core, d.center, z, fit);
   for (double p : settings.b_levels)
     fit.b_lives.push_back(detail::fisher_b_life(f, core, d.center, zero, p, z));
+  std::unique_ptr<detail::ConditionalLikelihood> lik;
   if (settings.likelihood_ratio) {
-    const auto lik = detail::make_likelihood(f, d, core);
+    lik = detail::make_likelihood(f, d, core);
     detail::likelihood_ratio_bounds(*lik, d, core, zero, settings.confidence, fit);
+  }
+  if (settings.one_sided) {
+    // The one-sided bound at c is the lower end of the two-sided 2c - 1 interval.
+    const double level = two_sided_equivalent(*settings.one_sided);
+    ZeroLifeFraction zero_side = zero;
+    if (zero.count > 0) zero_side.interval = clopper_pearson(zero.samples, zero.count, level);
+    DistributionFit side = fit;
+    side.b_lives.clear();
+    const double z_side = normal_critical_value(level);
+    for (double p : settings.b_levels)
+      side.b_lives.push_back(detail::fisher_b_life(f, core, d.center, zero_side, p, z_side));
+    if (lik) detail::likelihood_ratio_bounds(*lik, d, core, zero_side, level, side);
+    for (std::size_t i = 0; i < fit.b_lives.size(); ++i) {
+      BLifeEstimate& e = fit.b_lives[i];
+      e.one_sided_level = settings.one_sided;
+      e.one_sided_fisher_lower = side.b_lives[i].fisher_lower;
+      e.one_sided_fisher_rule = side.b_lives[i].fisher_lower_rule;
+      e.one_sided_lr_lower = side.b_lives[i].lr_lower;
+    }
   }
   detail::goodness_of_fit(positive, d.n(), fit);
   return fit;

@@ -25,6 +25,9 @@ struct FitSettings {
   double confidence = 0.90;
   std::vector<double> b_levels{0.01, 0.10, 0.50};
   bool likelihood_ratio = true;  // profile-likelihood bounds (costlier than Fisher)
+  // A one-sided level c in (0.5, 1): each B-life also gets the lower ends of its Fisher and LR
+  // intervals at the two-sided level 2c - 1 (p0's Clopper-Pearson limit at 2c - 1 too).
+  std::optional<double> one_sided;
 };
 
 struct ZeroLifeFraction {
@@ -61,6 +64,11 @@ struct BLifeEstimate {
   FisherRule fisher_upper_rule = FisherRule::g_fisher;
   std::optional<double> lr_lower;
   std::optional<double> lr_upper;
+  // With FitSettings::one_sided: the one-sided lower bounds at that level.
+  std::optional<double> one_sided_level;
+  double one_sided_fisher_lower = 0.0;
+  FisherRule one_sided_fisher_rule = FisherRule::g_fisher;
+  std::optional<double> one_sided_lr_lower;
 };
 
 struct DistributionFit {
