@@ -254,6 +254,7 @@ TEST_CASE("run --at --b-lives --one-sided on uq-baseline: summary.json and text"
     CHECK(report.find("R(5000 flights)") != std::string::npos);
     CHECK(report.find("B0.1 life [flights]") != std::string::npos);
     CHECK(report.find("one-sided 95 % lower") != std::string::npos);
+    CHECK(report.find("Fisher ≥ ") != std::string::npos);  // the fits' B-lives table
   }
   std::filesystem::remove_all(dir);
 }

@@ -196,6 +196,10 @@ std::vector<ReportTable> fit_tables(const nlohmann::json& s) {
                      {"distribution", "p", "B_p", "Fisher interval", "likelihood-ratio interval"},
                      {},
                      ""};
+  const auto one_sided = json_number(s, "/one_sided_confidence");
+  if (one_sided) {
+    blives.header.push_back(fmt::format("one-sided {:g} % lower", 100.0 * *one_sided));
+  }
   params.note = fmt::format("Fitted on {}. ", json_text(*lf, "/fitted_on"));
   if (const auto p0 = json_number(*lf, "/zero_life/fraction")) {
     params.note += fmt::format(
@@ -235,10 +239,24 @@ std::vector<ReportTable> fit_tables(const nlohmann::json& s) {
              format_flights(json_number(b, "/value")),
              interval(json_number(b, "/fisher_lower"), json_number(b, "/fisher_upper"), "—"),
              interval(json_number(b, "/lr_lower"), json_number(b, "/lr_upper"), "—")});
+        if (one_sided) {
+          const auto lr = json_number(b, "/one_sided/lr_lower");
+          blives.rows.back().push_back(
+              json_object(b, "/one_sided")
+                  ? fmt::format("Fisher ≥ {}, LR ≥ {}",
+                                format_flights(json_number(b, "/one_sided/fisher_lower")),
+                                lr ? format_flights(lr) : "—")
+                  : "—");
+        }
       }
     }
   }
   params.note += "Intervals at the run's confidence level.";
+  if (one_sided) {
+    blives.note =
+        "One-sided lower bounds: the lower ends of the Fisher and likelihood-ratio intervals at "
+        "the two-sided level 2c − 1.";
+  }
   return {params, quality, blives};
 }
 
