@@ -46,14 +46,8 @@ LifeQuestions life_questions(const RunOptions& o, const MonteCarloSettings& mc, 
   LifeQuestions q;
   q.at_flights = o.at ? *o.at : mc.at_flights;
   if (o.at) {
-    for (double n : *o.at) {
-      if (n > horizon) {
-        throw InputError(fmt::format(
-            "--at {}: {} flights is beyond the run's horizon {} flights "
-            "(life.trajectory.horizon_flights), where the samples are censored and R(N) is not "
-            "estimable by counting; allowed: 0 to {}",
-            fmt::join(*o.at, ","), n, horizon, horizon));
-      }
+    if (const std::string why = mission_flights_violation(*o.at, horizon); !why.empty()) {
+      throw InputError(fmt::format("--at {}: {}", fmt::join(*o.at, ","), why));
     }
   }
   for (double pct : o.b_lives ? *o.b_lives : mc.b_lives_percent) q.b_levels.push_back(pct / 100.0);

@@ -104,15 +104,9 @@ Config read_config_document(const std::shared_ptr<TomlDocument>& doc) {
   c.gain = read_pilot_gain(root.table("pilot_gain"));
   if (const auto mc = root.optional_table("monte_carlo")) {
     c.monte_carlo = read_monte_carlo(*mc);
-    for (double n : c.monte_carlo.at_flights) {
-      if (n > c.life.trajectory.horizon) {
-        mc->fail("at_flights",
-                 fmt::format("{} flights is beyond life.trajectory.horizon_flights = {}, where "
-                             "the samples are censored (R(N) is not estimable by counting); "
-                             "allowed: 0 to {}",
-                             n, c.life.trajectory.horizon, c.life.trajectory.horizon));
-      }
-    }
+    const std::string why =
+        mission_flights_violation(c.monte_carlo.at_flights, c.life.trajectory.horizon);
+    if (!why.empty()) mc->fail("at_flights", why);
   }
   if (const auto u = root.optional_table("uncertainty")) c.uncertainty = read_uncertainty(*u);
   explain_contamination(*doc);

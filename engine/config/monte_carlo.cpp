@@ -75,4 +75,16 @@ std::vector<UncertainParameter> read_uncertainty(const TableReader& t) {
   return out;
 }
 
+std::string mission_flights_violation(const std::vector<double>& flights, double horizon) {
+  for (double n : flights) {
+    if (n > horizon) {
+      return fmt::format(
+          "{} flights is beyond the horizon life.trajectory.horizon_flights = {}, where the "
+          "samples are censored and R(N) is not estimable by counting; allowed: 0 to {}",
+          n, horizon, horizon);
+    }
+  }
+  return {};
+}
+
 }  // namespace servolife

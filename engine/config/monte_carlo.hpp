@@ -44,6 +44,11 @@ struct UncertainParameter {
 };
 
 MonteCarloSettings read_monte_carlo(const TableReader& t);
+
+// The rule for mission times (at_flights, run --at): none beyond the horizon [flights], where
+// the samples are censored and R(N) is not estimable by counting. Empty when all are within,
+// else what is wrong and what is allowed, for the caller to prefix with the key or option.
+std::string mission_flights_violation(const std::vector<double>& flights, double horizon);
 std::vector<UncertainParameter> read_uncertainty(const TableReader& t);
 
 }  // namespace servolife

@@ -274,12 +274,14 @@ void TableReader::fail(std::string_view key, std::string_view message) const {
 // by one inserted or deleted character or by case (one substitution turns Kt into Km, which
 // is a real key that may simply not be read yet).
 std::string TableReader::misspelling_hint(std::string_view key) const {
+  // A renamed key of this table present under its old name (TomlDocument::renamed).
   for (const auto& [old_path, to] : doc_->renamed) {
     const auto dot = old_path.rfind('.');
+    if (to.first != path(key) || dot == std::string::npos || old_path.substr(0, dot) != prefix_) {
+      continue;
+    }
     const std::string_view leaf = std::string_view(old_path).substr(dot + 1);
-    const toml::node* found = table_->get(leaf);
-    if (to.first == path(key) && dot != std::string::npos && found != nullptr &&
-        old_path.substr(0, dot) == prefix_) {
+    if (const toml::node* found = table_->get(leaf)) {
       return fmt::format("; found '{}' at {}:{}: it was renamed '{}' ({})", leaf, doc_->file,
                          found->source().begin.line, key, to.second);
     }
